@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The abcm command-line tool: every examples/cli/cmd_*.cpp registers one
+# subcommand (see examples/cli/command.hpp).
+file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(abcm_cli ${_cli_sources})
+set_target_properties(abcm_cli PROPERTIES OUTPUT_NAME abcm)
+target_link_libraries(abcm_cli PRIVATE abcm::abcm abcm::io abcm::sim abcm::perception
+                                       abcm::init abcm::robot Threads::Threads)
+target_compile_definitions(abcm_cli PRIVATE ABCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+abcm_set_warnings(abcm_cli)
+
+# Small single-file examples: examples/<name>.cpp -> example_<name>.
+file(GLOB _examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(_src IN LISTS _examples)
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(example_${_name} ${_src})
+  target_link_libraries(example_${_name} PRIVATE abcm::abcm abcm::io abcm::sim
+                                                 abcm::perception abcm::init abcm::robot)
+  abcm_set_warnings(example_${_name})
+endforeach()

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file abcm.hpp
+/// @brief Umbrella header of the abcm core: geometry, constraints, solver, models.
+#pragma once
+
+#include "core/config.hpp"
+#include "core/geometry/particle_store.hpp"
+#include "core/geometry/polygon.hpp"
+#include "core/constraints/constraint.hpp"
+#include "core/constraints/distance.hpp"
+#include "core/constraints/angle.hpp"
+#include "core/constraints/min_distance.hpp"
+#include "core/constraints/planarity.hpp"
+#include "core/solver/solver.hpp"
+#include "core/models/boundary_component.hpp"
+#include "core/models/abcm_builder.hpp"

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file abcm_builder.hpp
+/// @brief Builds the paper's constraint set for one opening (Sec. IV).
+#pragma once
+
+#include <stdexcept>
+
+#include "../constraints/angle.hpp"
+#include "../constraints/distance.hpp"
+#include "../constraints/min_distance.hpp"
+#include "../constraints/planarity.hpp"
+#include "../solver/solver.hpp"
+#include "boundary_component.hpp"
+
+namespace abcm {
+
+/// @brief Parameters of one Active Boundary Component Model. Defaults are those
+/// of Sec. VIII-B: k_s = 0.5, k_Pl = 0.85, d_Wr = 0.25, no stretching.
+template <class Scalar>
+struct AbcmParameters {
+  /// Smoothness \f$ k_s \in [0, 1] \f$: minimum internal angle \f$ \phi = \frac{N-2}{N}\pi k_s \f$
+  /// (Eq. 10). 0 disables the angle constraints; 1 allows only the regular N-gon.
+  Scalar smoothness = Scalar(0.5);
+  /// Planarity \f$ k_{Pl} \in [0, 1] \f$: bound \f$ d_{Pl} = (\frac{L}{16}(1 - k_{Pl}))^2 \f$ (Eq. 20)
+  /// on the mean squared distance to the best-fit plane; 1 = flat.
+  Scalar planarity = Scalar(0.85);
+  /// Stretch tolerance t >= 0: each segment may have a length in
+  /// [d (1 - t), d (1 + t)] (d = length at initialisation); 0 is the equality
+  /// constraint of Eq. (2), 0.5 the "50 % stretching" of Fig. 6c.
+  Scalar stretch_tolerance = Scalar(0);
+  /// Maximum writhe \f$ d_{Wr} \f$ of Eq. (13) (used by the writhe constraint).
+  Scalar max_writhe = Scalar(0.25);
+  /// Minimum distance between non-adjacent points, as a fraction of the mean
+  /// rest segment length (self-intersection guard); 0 disables the guard.
+  Scalar min_distance_factor = Scalar(0.5);
+  bool use_distance = true;      ///< add the C1 distance constraints
+  bool use_angle = true;         ///< add the C2 smoothness constraints
+  bool use_min_distance = true;  ///< add the non-adjacent minimum distances
+  bool use_planarity = true;     ///< add the C4 planarity constraint
+  bool use_writhe = true;        ///< add the C3 writhe constraint (when the solver holds it)
+  ConstraintSettings<Scalar> distance_settings;      ///< strength / compliance of C1
+  ConstraintSettings<Scalar> angle_settings;         ///< strength / compliance of C2
+  ConstraintSettings<Scalar> min_distance_settings;  ///< strength / compliance of the guard
+  ConstraintSettings<Scalar> planarity_settings;     ///< strength / compliance of C4
+  ConstraintSettings<Scalar> writhe_settings;        ///< strength / compliance of C3
+
+  /// An unconstrained model (Fig. 6a, red): no constraint at all.
+  static AbcmParameters unconstrained() {
+    AbcmParameters p;
+    p.use_distance = p.use_angle = p.use_min_distance = p.use_planarity = p.use_writhe = false;
+    return p;
+  }
+  /// Without entanglement constraints (Fig. 6b/c, red): no planarity, no writhe.
+  static AbcmParameters without_entanglement_constraints() {
+    AbcmParameters p;
+    p.use_planarity = p.use_writhe = false;
+    return p;
+  }
+};
+
+/// @brief The solver type holding every local ABCM constraint kind.
+template <class Scalar>
+using AbcmSolver = Solver<PlanarityConstraint<Scalar>, AngleConstraint<Scalar>,
+                          MinDistanceConstraint<Scalar>, DistanceConstraint<Scalar>>;
+
+/// @brief Adds the constraint set of Sec. IV for boundary component `bc` to `solver`,
+/// with rest lengths and arc length taken from the current positions in `store`.
+///
+/// Distance constraints between neighbours (C1, Eq. 2) are added in two-colour
+/// order (even segments, then odd ones) and angle constraints (C2, Eq. 5) at
+/// every vertex in three-colour order, so that consecutive projections touch
+/// different points; minimum distances
+/// between all non-adjacent pairs; one planarity constraint (C4, Eq. 15). A kind
+/// the solver does not hold is skipped.
+/// @throws std::invalid_argument for parameters out of range.
+template <class SolverT, class Scalar>
+void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
+                          const BoundaryComponent& bc, const AbcmParameters<Scalar>& params = {}) {
+  if (bc.count < 3 || bc.first < 0 || bc.first + bc.count > store.size())
+    throw std::invalid_argument("abcm::add_abcm_constraints: boundary component outside the store");
+  if (!(params.smoothness >= Scalar(0) && params.smoothness <= Scalar(1)) ||
+      !(params.planarity >= Scalar(0) && params.planarity <= Scalar(1)) ||
+      !(params.stretch_tolerance >= Scalar(0)) || !(params.min_distance_factor >= Scalar(0)))
+    throw std::invalid_argument("abcm::add_abcm_constraints: k_s, k_Pl in [0,1], tolerances >= 0");
+  const auto& x = store.positions();
+  const Index n = bc.count;
+  const auto P = bc.points(store);
+  const Scalar length = arc_length(P);
+  const Scalar mean_segment = length / Scalar(n);
+
+  if constexpr (SolverT::template holds<PlanarityConstraint<Scalar>>) {
+    if (params.use_planarity) {
+      solver.add(PlanarityConstraint<Scalar>{bc.first, n, planarity_bound(length, params.planarity),
+                                             params.planarity_settings});
+    }
+  }
+  if constexpr (SolverT::template holds<AngleConstraint<Scalar>>) {
+    if (params.use_angle && params.smoothness > Scalar(0)) {
+      const Scalar phi = smoothness_angle(n, params.smoothness);
+      for (Index colour = 0; colour < 3; ++colour)
+        for (Index i = colour; i < n; i += 3)
+          solver.add(AngleConstraint<Scalar>{
+              {bc.particle(i - 1), bc.particle(i), bc.particle(i + 1)}, phi, params.angle_settings});
+    }
+  }
+  if constexpr (SolverT::template holds<MinDistanceConstraint<Scalar>>) {
+    if (params.use_min_distance && params.min_distance_factor > Scalar(0) && n > 3) {
+      const Scalar dmin = params.min_distance_factor * mean_segment;
+      for (Index i = 0; i < n; ++i)
+        for (Index j = i + 2; j < n; ++j) {
+          if (i == 0 && j == n - 1) continue;  // adjacent across the seam
+          solver.add(MinDistanceConstraint<Scalar>{{bc.particle(i), bc.particle(j)}, dmin,
+                                                   params.min_distance_settings});
+        }
+    }
+  }
+  if constexpr (SolverT::template holds<DistanceConstraint<Scalar>>) {
+    if (params.use_distance) {
+      for (Index colour = 0; colour < 2; ++colour)
+        for (Index i = colour; i < n; i += 2) {
+          const Index a = bc.particle(i), b = bc.particle(i + 1);
+          const Scalar d = (x.col(a) - x.col(b)).norm();
+          const Scalar t = params.stretch_tolerance;
+          const Scalar lo = t < Scalar(1) ? d * (Scalar(1) - t) : Scalar(0);
+          solver.add(DistanceConstraint<Scalar>::band(a, b, lo, d * (Scalar(1) + t), params.distance_settings));
+        }
+    }
+  }
+}
+
+}  // namespace abcm

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file solver.hpp
+/// @brief The generic position-based (PBD / XPBD) Gauss-Seidel solver.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <tuple>
+#include <type_traits>
+#include <vector>
+
+#include "../constraints/constraint.hpp"
+#include "../geometry/particle_store.hpp"
+
+namespace abcm {
+
+/// @brief Options of one Solver::solve() call.
+template <class Scalar>
+struct SolverSettings {
+  /// Maximum number of Gauss-Seidel sweeps over all constraints.
+  int iterations = 10;
+  /// Stop early once a whole sweep found no violation above this value
+  /// (the largest |C| of an equality, or the amount an inequality is violated).
+  /// 0 runs all `iterations` unless a sweep finds nothing at all to project.
+  Scalar tolerance = Scalar(0);
+  /// Time step used to scale XPBD compliance (\f$ \tilde\alpha = \alpha / \Delta t^2 \f$).
+  Scalar time_step = Scalar(1) / Scalar(30);
+  /// Measure the exact maximum violation before and after solving (two extra
+  /// evaluation passes). Off, SolverStatistics::max_violation_before is the
+  /// largest violation the first sweep met and `max_violation_after` the last sweep's.
+  bool measure = true;
+};
+
+/// @brief What one Solver::solve() call did.
+template <class Scalar>
+struct SolverStatistics {
+  Scalar max_violation_before = Scalar(0);  ///< largest violation before solving
+  Scalar max_violation_after = Scalar(0);   ///< largest violation after solving
+  int iterations = 0;                       ///< sweeps performed
+  std::size_t projections = 0;              ///< constraint projections that moved points
+};
+
+namespace detail {
+template <class T, class... Ts>
+constexpr bool is_one_of() {
+  return (std::is_same_v<T, Ts> || ...);
+}
+}  // namespace detail
+
+/// @brief Gauss-Seidel position-based solver over a fixed list of constraint types.
+///
+/// Each constraint is projected by Eq. (1) generalised with inverse masses,
+/// \f$ \Delta p_i = -c_s\, w_i \frac{C}{\sum_j w_j |\nabla_{p_j} C|^2} \nabla_{p_i} C \f$,
+/// or by the XPBD update when its compliance is positive. Inequalities are
+/// projected only while violated. Constraints are stored by type in a
+/// `std::tuple<std::vector<Cs>...>`: a sweep visits the types in the order of
+/// the template arguments, and each type's constraints in insertion order, so
+/// results are deterministic and the inner loop has no virtual call.
+///
+/// Any type meeting the requirements in constraint.hpp plugs in, including
+/// user-defined ones. All types must share one `Scalar`.
+/// @tparam Constraints the constraint types this solver holds.
+template <class... Constraints>
+class Solver {
+  static_assert(sizeof...(Constraints) >= 1, "abcm::Solver needs at least one constraint type");
+
+ public:
+  /// Scalar type shared by all constraint types.
+  using Scalar = typename std::tuple_element_t<0, std::tuple<Constraints...>>::Scalar;
+  static_assert((std::is_same_v<Scalar, typename Constraints::Scalar> && ...),
+                "abcm::Solver: all constraint types must use the same Scalar");
+  using Positions = Points3<Scalar>;
+  using InverseMasses = VecX<Scalar>;
+
+  /// True when this solver holds constraints of type `C`.
+  template <class C>
+  static constexpr bool holds = detail::is_one_of<C, Constraints...>();
+
+  /// Adds a constraint; its type must be one of `Constraints`.
+  template <class C>
+  void add(const C& constraint) {
+    static_assert(holds<C>, "abcm::Solver::add: this solver does not hold that constraint type");
+    ABCM_ASSERT(constraint.size() >= 1, "a constraint needs at least one particle");
+    std::get<std::vector<C>>(constraints_).push_back(constraint);
+  }
+
+  /// All constraints of type `C`, in projection order (mutable: change strengths freely).
+  template <class C>
+  std::vector<C>& constraints() {
+    static_assert(holds<C>, "abcm::Solver::constraints: type not held");
+    return std::get<std::vector<C>>(constraints_);
+  }
+  /// All constraints of type `C`, in projection order.
+  template <class C>
+  const std::vector<C>& constraints() const {
+    static_assert(holds<C>, "abcm::Solver::constraints: type not held");
+    return std::get<std::vector<C>>(constraints_);
+  }
+
+  /// Total number of constraints of all types.
+  std::size_t size() const {
+    return std::apply([](const auto&... v) { return (v.size() + ... + std::size_t(0)); },
+                      constraints_);
+  }
+
+  /// Removes every constraint.
+  void clear() {
+    std::apply([](auto&... v) { (v.clear(), ...); }, constraints_);
+  }
+
+  /// Calls `f(constraint)` for every constraint, in projection order.
+  template <class F>
+  void for_each(F&& f) {
+    std::apply([&](auto&... v) { (for_each_in(v, f), ...); }, constraints_);
+  }
+  /// Calls `f(constraint)` for every constraint, in projection order.
+  template <class F>
+  void for_each(F&& f) const {
+    std::apply([&](const auto&... v) { (for_each_in(v, f), ...); }, constraints_);
+  }
+
+  /// Largest violation of any constraint at positions `x` (0 when all are satisfied).
+  Scalar max_violation(const Positions& x) const {
+    Scalar worst(0);
+    for_each([&](const auto& c) {
+      const Scalar v = violation(c.kind(), c.value(x));
+      if (v > worst) worst = v;
+    });
+    return worst;
+  }
+
+  /// @brief Solves the constraints on `x` with inverse masses `w` (0 = pinned).
+  /// @param x 3 x M positions, modified in place; every particle index used by a
+  ///        constraint must be < M.
+  /// @param w M inverse masses.
+  SolverStatistics<Scalar> solve(Positions& x, const InverseMasses& w,
+                                 const SolverSettings<Scalar>& settings = {}) {
+    ABCM_ASSERT(w.size() == x.cols(), "abcm::Solver::solve: one inverse mass per particle");
+    SolverStatistics<Scalar> stats;
+    if (settings.measure) stats.max_violation_before = max_violation(x);
+    reset_multipliers();
+    const Scalar dt = settings.time_step > Scalar(0) ? settings.time_step : Scalar(1);
+    const Scalar inv_dt2 = Scalar(1) / (dt * dt);
+    Scalar sweep_max(0);
+    for (int it = 0; it < settings.iterations; ++it) {
+      sweep_max = Scalar(0);
+      std::size_t moved = 0;
+      sweep(x, w, inv_dt2, sweep_max, moved);
+      stats.projections += moved;
+      ++stats.iterations;
+      if (!settings.measure && it == 0) stats.max_violation_before = sweep_max;
+      if (moved == 0 || sweep_max <= settings.tolerance) break;
+    }
+    stats.max_violation_after = settings.measure ? max_violation(x) : sweep_max;
+    return stats;
+  }
+
+  /// Solves the constraints on the positions of `store` with its inverse masses.
+  SolverStatistics<Scalar> solve(ParticleStore<Scalar>& store,
+                                 const SolverSettings<Scalar>& settings = {}) {
+    return solve(store.positions(), store.inverse_masses(), settings);
+  }
+
+  /// @brief One Gauss-Seidel sweep over all constraints (no statistics passes, no
+  /// XPBD multiplier reset): the inner loop of solve(), exposed for benchmarks
+  /// and for callers that interleave their own steps.
+  /// @return the largest violation met during the sweep.
+  Scalar iterate(Positions& x, const InverseMasses& w, Scalar time_step = Scalar(1) / Scalar(30)) {
+    Scalar sweep_max(0);
+    std::size_t moved = 0;
+    sweep(x, w, Scalar(1) / (time_step * time_step), sweep_max, moved);
+    return sweep_max;
+  }
+
+ private:
+  template <class V, class F>
+  static void for_each_in(V& v, F& f) {
+    for (auto& c : v) f(c);
+  }
+
+  void reset_multipliers() {
+    std::apply(
+        [&](auto&... lambdas) {
+          std::size_t k = 0;
+          ((lambdas.assign(group_size(k++), Scalar(0))), ...);
+        },
+        multipliers_);
+  }
+
+  std::size_t group_size(std::size_t k) const {
+    std::size_t result = 0, i = 0;
+    std::apply([&](const auto&... v) { ((result = (i++ == k ? v.size() : result)), ...); },
+               constraints_);
+    return result;
+  }
+
+  void sweep(Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& sweep_max,
+             std::size_t& moved) {
+    sweep_group<0>(x, w, inv_dt2, sweep_max, moved);
+  }
+
+  template <std::size_t I>
+  void sweep_group(Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& sweep_max,
+                   std::size_t& moved) {
+    if constexpr (I < sizeof...(Constraints)) {
+      using C = std::tuple_element_t<I, std::tuple<Constraints...>>;
+      auto& group = std::get<I>(constraints_);
+      auto& lambdas = std::get<I>(multipliers_);
+      if (lambdas.size() != group.size()) lambdas.assign(group.size(), Scalar(0));
+      const std::size_t n = group.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        project<C>(group[k], x, w, inv_dt2, lambdas[k], sweep_max, moved);
+      }
+      sweep_group<I + 1>(x, w, inv_dt2, sweep_max, moved);
+    }
+  }
+
+  template <class C>
+  void project(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& lambda,
+               Scalar& sweep_max, std::size_t& moved) {
+    if constexpr (C::arity == Eigen::Dynamic) {
+      const Index n = c.size();
+      if (scratch_.cols() < n) scratch_.resize(3, n);
+      Eigen::Ref<Positions> g(scratch_.leftCols(n));
+      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g, n);
+    } else {
+      Eigen::Matrix<Scalar, 3, C::arity> g;
+      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g, Index(C::arity));
+    }
+  }
+
+  template <class C, class G>
+  static void project_with(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2,
+                           Scalar& lambda, Scalar& sweep_max, std::size_t& moved, G& g, Index n) {
+    using std::isfinite;
+    const Scalar value = c.evaluate(x, g);
+    const ConstraintKind kind = c.kind();
+    const Scalar viol = violation(kind, value);
+    if (!(viol > Scalar(0))) return;  // satisfied (or NaN: never propagate it)
+    if (viol > sweep_max) sweep_max = viol;
+    Scalar denom(0);
+    for (Index k = 0; k < n; ++k) denom += w[c.particle(k)] * g.col(k).squaredNorm();
+    if (!(denom > Eigen::NumTraits<Scalar>::epsilon() * Eigen::NumTraits<Scalar>::epsilon()))
+      return;  // nothing can move, or no direction to move in
+    Scalar step;
+    if (c.settings.compliance > Scalar(0)) {
+      const Scalar alpha = c.settings.compliance * inv_dt2;
+      Scalar next = lambda + (-value - alpha * lambda) / (denom + alpha);
+      if (kind == ConstraintKind::LessEqual && next > Scalar(0)) next = Scalar(0);
+      if (kind == ConstraintKind::GreaterEqual && next < Scalar(0)) next = Scalar(0);
+      step = next - lambda;
+      lambda = next;
+    } else {
+      step = -c.settings.strength * value / denom;
+    }
+    if (!isfinite(step)) return;
+    for (Index k = 0; k < n; ++k) {
+      const Index p = c.particle(k);
+      x.col(p) += (step * w[p]) * g.col(k);
+    }
+    ++moved;
+  }
+
+  std::tuple<std::vector<Constraints>...> constraints_;
+  std::tuple<std::vector<std::conditional_t<true, Scalar, Constraints>>...> multipliers_;
+  Positions scratch_;
+};
+
+}  // namespace abcm
