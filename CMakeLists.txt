@@ -23,6 +23,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # abcm::io: PNG
 
 # ---------------------------------------------------------------------------
 # Header-only layers (see DESIGN.md "Layers"). Each is an INTERFACE target and
@@ -42,7 +43,7 @@ foreach(layer IN LISTS ABCM_LAYERS)
   add_library(abcm::${layer} ALIAS abcm_${layer})
   set_target_properties(abcm_${layer} PROPERTIES EXPORT_NAME ${layer})
 endforeach()
-target_link_libraries(abcm_io INTERFACE abcm)
+target_link_libraries(abcm_io INTERFACE abcm ZLIB::ZLIB)
 target_link_libraries(abcm_sim INTERFACE abcm abcm_io)
 target_link_libraries(abcm_perception INTERFACE abcm)
 target_link_libraries(abcm_init INTERFACE abcm)
