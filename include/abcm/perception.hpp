@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file perception.hpp
+/// @brief Umbrella header of abcm/perception: organized clouds, normals and edges,
+/// reverse ICP, the Voronoi step, occlusion and the garment Tracker (Sec. VII).
+#pragma once
+
+#include "abcm.hpp"
+#include "perception/edges.hpp"
+#include "perception/organized_cloud.hpp"

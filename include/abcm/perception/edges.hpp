@@ -1,0 +1,469 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file edges.hpp
+/// @brief Per-pixel normals and 3D edge points of organized clouds: the
+/// normal-angle-difference detector of Ueckermann et al. used in Sec. VII, with
+/// depth-discontinuity edges, a second parameter set near the table plane and a
+/// region-of-interest mode.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "../core/geometry/polygon.hpp"
+#include "detail/worker.hpp"
+#include "organized_cloud.hpp"
+
+namespace abcm::perception {
+
+/// Bits of an edge label (EdgeDetector::label()).
+enum EdgeLabel : std::uint8_t {
+  kNoEdge = 0,      ///< not an edge (or no data)
+  kNormalEdge = 1,  ///< normal-angle difference above the threshold (a crease or rim)
+  kDepthEdge = 2,   ///< occluding side of a depth discontinuity (or of missing depth)
+  kHasNormal = 4,   ///< the pixel has a valid normal
+  kNearTable = 8,   ///< the pixel used the near-table parameter set
+};
+
+/// @brief One parameter set of the edge detector; every length in metres, so the same
+/// values work at any distance from the camera (pixel steps follow from depth and focal length).
+template <class Scalar>
+struct EdgeParameters {
+  /// Half baseline of the neighbour differences whose cross product is the normal.
+  Scalar normal_radius = Scalar(0.012);
+  /// Distance of the two opposite neighbours whose normals are compared.
+  Scalar edge_radius = Scalar(0.012);
+  /// Normal-angle difference (radians) above which a pixel is a normal edge.
+  Scalar max_angle = Scalar(0.6);
+  /// Depth jump (m) at depth z = 0 that makes a depth discontinuity...
+  Scalar depth_jump = Scalar(0.012);
+  /// ...plus this times z^2 (Kinect noise grows with the square of the depth).
+  Scalar depth_jump_quadratic = Scalar(0.01);
+  /// Pixels next to missing depth count as depth edges (silhouettes often lose depth).
+  bool missing_is_edge = true;
+  bool normal_edges = true;  ///< detect normal-angle edges
+  bool depth_edges = true;   ///< detect depth-discontinuity edges
+
+  /// Parameters for the weak edges of a garment lying flat on the table (Sec. VII):
+  /// a smaller angle threshold and depth jump.
+  static EdgeParameters near_table() {
+    EdgeParameters p;
+    p.max_angle = Scalar(0.2);
+    p.depth_jump = Scalar(0.003);
+    p.depth_jump_quadratic = Scalar(0.002);
+    return p;
+  }
+};
+
+/// @brief Settings of an EdgeDetector.
+template <class Scalar>
+struct EdgeDetectorSettings {
+  EdgeParameters<Scalar> general;  ///< away from the table
+  EdgeParameters<Scalar> near_table = EdgeParameters<Scalar>::near_table();  ///< near the table
+  bool use_table = false;  ///< apply `near_table` within `table_band` of `table`
+  Plane<Scalar> table{Vec3<Scalar>::Zero(), Vec3<Scalar>::UnitZ(), Scalar(0)};  ///< table plane
+  Scalar table_band = Scalar(0.03);  ///< distance (m) to the table below which `near_table` applies
+  int max_step = 8;                  ///< largest pixel step of any neighbourhood
+  /// Half width (pixels) of the depth-aware box filter applied to depth before normals
+  /// (points move along their rays; neighbours across a depth jump are ignored); 0 = off.
+  int smoothing = 2;
+  int threads = 1;  ///< 1 or 2 (a persistent helper thread)
+};
+
+/// @brief An axis-aligned pixel rectangle [x0, x1) x [y0, y1).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< bounds (end exclusive)
+  /// Empty when it has no pixel.
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+/// @brief Normals and edge points of organized clouds, with buffers kept between frames
+/// (no allocation once a frame of the largest size has been seen).
+///
+/// A pixel's normal is the cross product of the differences of its horizontal and
+/// vertical neighbours at `normal_radius` (converted to pixels with its depth and the
+/// focal length; one-sided where a neighbour is missing or across a depth jump),
+/// oriented toward the camera. A pixel is a *normal edge* when the angle between the
+/// normals of its two neighbours at `edge_radius` on opposite sides (horizontally or
+/// vertically) exceeds `max_angle` (Ueckermann et al.), and a *depth edge* when a neighbour is
+/// farther by more than \f$ j_0 + j_2 z^2 \f$ (the occluding side of a discontinuity) or has no
+/// depth. Pixels within `table_band` of the table plane use the second parameter set.
+template <class Scalar_>
+class EdgeDetector {
+ public:
+  using Scalar = Scalar_;
+
+  /// @throws std::invalid_argument for non-positive radii or thresholds.
+  explicit EdgeDetector(const EdgeDetectorSettings<Scalar>& settings = {}) {
+    set_settings(settings);
+  }
+
+  /// Replaces the settings. @throws std::invalid_argument for bad values.
+  void set_settings(const EdgeDetectorSettings<Scalar>& s) {
+    for (const auto* p : {&s.general, &s.near_table})
+      if (!(p->normal_radius > Scalar(0)) || !(p->edge_radius > Scalar(0)) ||
+          !(p->max_angle > Scalar(0)) || !(p->depth_jump > Scalar(0)) ||
+          !(p->depth_jump_quadratic >= Scalar(0)))
+        throw std::invalid_argument(
+            "abcm::perception::EdgeDetector: radii and thresholds must be > 0");
+    if (s.max_step < 2 || s.max_step > 64 || s.threads < 1 || !(s.table_band >= Scalar(0)) ||
+        s.smoothing < 0 || s.smoothing > 16)
+      throw std::invalid_argument(
+          "abcm::perception::EdgeDetector: max_step in [2,64], smoothing in [0,16], threads >= 1");
+    settings_ = s;
+    cos_max_[0] = std::cos(s.general.max_angle);
+    cos_max_[1] = std::cos(s.near_table.max_angle);
+    if (s.threads > 1 && !worker_) worker_ = std::make_unique<detail::WorkerPair>();
+  }
+  /// The current settings.
+  const EdgeDetectorSettings<Scalar>& settings() const { return settings_; }
+
+  /// @brief Computes normals and edges over the whole frame.
+  /// @param cloud any organized cloud (OrganizedCloud, DepthImageCloud, ...).
+  /// @param intrinsics the camera (its focal length converts metric radii to pixels).
+  template <class Cloud>
+  void detect(const Cloud& cloud, const PinholeIntrinsics<Scalar>& intrinsics) {
+    PixelRect all{0, 0, int(cloud.width()), int(cloud.height())};
+    detect(cloud, intrinsics, &all, 1);
+  }
+
+  /// @brief Region-of-interest mode: computes normals and edges only inside `rects`
+  /// (plus the margin their neighbourhoods need). Edge pixels are listed per rectangle;
+  /// labels, points and normals are defined only inside the rectangles of this frame.
+  template <class Cloud>
+  void detect(const Cloud& cloud, const PinholeIntrinsics<Scalar>& intrinsics,
+              const PixelRect* rects, std::size_t count) {
+    if (!(intrinsics.fx > Scalar(0)) || !(intrinsics.fy > Scalar(0)))
+      throw std::invalid_argument(
+          "abcm::perception::EdgeDetector::detect: focal lengths must be > 0");
+    resize(cloud.width(), cloud.height());
+    focal_ = Scalar(0.5) * (intrinsics.fx + intrinsics.fy);
+    inv_focal_ = Scalar(1) / focal_;
+    rect_count_ = 0;
+    edge_count_ = 0;
+    if (rects_.size() < count) rects_.resize(count);
+    if (offsets_.size() < count + 1) offsets_.resize(count + 1);
+    offsets_[0] = 0;
+    const int m1 = settings_.max_step, m2 = 2 * settings_.max_step + 2, sm = settings_.smoothing;
+    for (std::size_t r = 0; r < count; ++r) {
+      const PixelRect e = clip(rects[r], 0);
+      rects_[r] = e;
+      if (!e.empty()) {
+        const std::size_t area = std::size_t(e.x1 - e.x0) * std::size_t(e.y1 - e.y0);
+        if (edges_.size() < edge_count_ + area) edges_.resize(edge_count_ + area);
+        const PixelRect fetch_rect = clip(rects[r], m2 + 2 * sm), normal_rect = clip(rects[r], m1);
+        parallel_rows(fetch_rect, [&](int y, int x0, int x1) { fetch_row(cloud, y, x0, x1); });
+        parallel_rows(clip(rects[r], m2 + sm),
+                      [&](int y, int x0, int x1) { smooth_h_row(y, x0, x1); });
+        parallel_rows(clip(rects[r], m2), [&](int y, int x0, int x1) { smooth_v_row(y, x0, x1); });
+        parallel_rows(normal_rect, [&](int y, int x0, int x1) { normal_row(y, x0, x1); });
+        edge_rows(e);
+      }
+      offsets_[r + 1] = edge_count_;
+    }
+    rect_count_ = count;
+  }
+
+  Index width() const { return width_; }    ///< width of the last frame
+  Index height() const { return height_; }  ///< height of the last frame
+
+  /// Number of edge pixels found (all rectangles) in the last frame.
+  std::size_t edge_count() const { return edge_count_; }
+  /// Number of edge pixels in rectangle r of the last frame.
+  std::size_t edge_count(std::size_t r) const { return offsets_[r + 1] - offsets_[r]; }
+  /// Pixel indices (v * width + u) of the edge pixels in rectangle r.
+  const std::int32_t* edges(std::size_t r) const { return edges_.data() + offsets_[r]; }
+  /// Pixel indices of all edge pixels of the last frame.
+  const std::int32_t* edges() const { return edges_.data(); }
+
+  /// Label bits (EdgeLabel) of pixel index i.
+  std::uint8_t label(Index i) const { return labels_[std::size_t(i)]; }
+  /// Point of pixel index i after depth smoothing (NaN when missing).
+  Vec3<Scalar> point(Index i) const {
+    const std::size_t k = std::size_t(i);
+    return Vec3<Scalar>(x_[k], y_[k], z_[k]);
+  }
+  /// Unit normal of pixel index i, oriented toward the camera (NaN when undefined).
+  Vec3<Scalar> normal(Index i) const {
+    const std::size_t k = std::size_t(i);
+    return Vec3<Scalar>(nx_[k], ny_[k], nz_[k]);
+  }
+  /// Number of pixels with a valid normal inside the rectangles of the last frame.
+  std::size_t normal_count() const {
+    std::size_t n = 0;
+    for (std::size_t r = 0; r < rect_count_; ++r) {
+      const PixelRect& e = rects_[r];
+      for (int y = e.y0; y < e.y1; ++y)
+        for (int x = e.x0; x < e.x1; ++x)
+          n += (labels_[std::size_t(y * width_ + x)] & kHasNormal) ? 1 : 0;
+    }
+    return n;
+  }
+
+ private:
+  static constexpr Scalar nan() { return std::numeric_limits<Scalar>::quiet_NaN(); }
+
+  void resize(Index w, Index h) {
+    if (w == width_ && h == height_) return;
+    width_ = w;
+    height_ = h;
+    const std::size_t n = std::size_t(w * h);
+    for (auto* b : {&rx_, &ry_, &rz_, &x_, &y_, &z_, &nx_, &ny_, &nz_})
+      b->assign(n, nan());
+    hs_.assign(n, Scalar(0));
+    hc_.assign(n, Scalar(0));
+    labels_.assign(n, 0);
+    edges_.resize(n);
+    for (auto& part : part_edges_)
+      part.resize(n);
+  }
+
+  PixelRect clip(const PixelRect& r, int margin) const {
+    PixelRect c{std::max(0, r.x0 - margin), std::max(0, r.y0 - margin),
+                std::min(int(width_), r.x1 + margin), std::min(int(height_), r.y1 + margin)};
+    if (c.empty()) c = PixelRect{};
+    return c;
+  }
+
+  template <class F>
+  void parallel_rows(const PixelRect& r, F&& f) {
+    if (r.empty()) return;
+    const int rows = r.y1 - r.y0;
+    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 8192) {
+      const int mid = r.y0 + rows / 2;
+      auto job = [&](int part) {
+        const int a = part == 0 ? r.y0 : mid, b = part == 0 ? mid : r.y1;
+        for (int y = a; y < b; ++y)
+          f(y, r.x0, r.x1);
+      };
+      worker_->run(job);
+    } else {
+      for (int y = r.y0; y < r.y1; ++y)
+        f(y, r.x0, r.x1);
+    }
+  }
+
+  template <class Cloud>
+  void fetch_row(const Cloud& cloud, int y, int x0, int x1) {
+    const std::size_t base = std::size_t(y) * std::size_t(width_);
+    for (int x = x0; x < x1; ++x) {
+      const Vec3<Scalar> p = cloud.point(x, y);
+      const bool ok =
+          std::isfinite(p(0)) && std::isfinite(p(1)) && p(2) > Scalar(0) && std::isfinite(p(2));
+      rx_[base + x] = ok ? p(0) : nan();
+      ry_[base + x] = ok ? p(1) : nan();
+      rz_[base + x] = ok ? p(2) : nan();
+    }
+  }
+
+  // Depth-aware box filter of the raw depth, horizontal pass: sums and counts.
+  void smooth_h_row(int y, int x0, int x1) {
+    const int s = settings_.smoothing, W = int(width_);
+    const std::size_t base = std::size_t(y) * std::size_t(width_);
+    for (int x = x0; x < x1; ++x) {
+      const Scalar zc = rz_[base + x];
+      Scalar sum(0), cnt(0);
+      if (zc > Scalar(0)) {
+        const Scalar lim = jump(settings_.general, zc);
+        const int a = std::max(0, x - s), b = std::min(W - 1, x + s);
+        for (int j = a; j <= b; ++j) {
+          const Scalar zj = rz_[base + j];
+          const bool ok = std::abs(zj - zc) < lim;
+          sum += ok ? zj : Scalar(0);
+          cnt += ok ? Scalar(1) : Scalar(0);
+        }
+      }
+      hs_[base + x] = sum;
+      hc_[base + x] = cnt;
+    }
+  }
+
+  // Vertical pass: the smoothed depth, and the point moved along its ray to it.
+  void smooth_v_row(int y, int x0, int x1) {
+    const int s = settings_.smoothing, H = int(height_);
+    const std::size_t w = std::size_t(width_);
+    const int a = std::max(0, y - s), b = std::min(H - 1, y + s);
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = std::size_t(y) * w + std::size_t(x);
+      const Scalar zc = rz_[i];
+      if (!(zc > Scalar(0))) {
+        x_[i] = y_[i] = z_[i] = nan();
+        continue;
+      }
+      const Scalar lim = jump(settings_.general, zc);
+      Scalar sum(0), cnt(0);
+      for (int j = a; j <= b; ++j) {
+        const std::size_t q = std::size_t(j) * w + std::size_t(x);
+        const bool ok = std::abs(rz_[q] - zc) < lim;
+        sum += ok ? hs_[q] : Scalar(0);
+        cnt += ok ? hc_[q] : Scalar(0);
+      }
+      const Scalar scale = cnt > Scalar(0) ? sum / (cnt * zc) : Scalar(1);
+      x_[i] = rx_[i] * scale;
+      y_[i] = ry_[i] * scale;
+      z_[i] = zc * scale;
+    }
+  }
+
+  const EdgeParameters<Scalar>& params_at(std::size_t i, bool& near_table) const {
+    near_table = false;
+    if (settings_.use_table) {
+      const Vec3<Scalar>& n = settings_.table.normal;
+      const Vec3<Scalar>& o = settings_.table.point;
+      const Scalar d = n(0) * (x_[i] - o(0)) + n(1) * (y_[i] - o(1)) + n(2) * (z_[i] - o(2));
+      near_table = std::abs(d) < settings_.table_band;
+    }
+    return near_table ? settings_.near_table : settings_.general;
+  }
+
+  // Pixel step of a metric radius at depth z (1 / z given): radius * focal / z, rounded.
+  int step_for(Scalar radius, Scalar inv_z) const {
+    const int s = int(radius * focal_ * inv_z + Scalar(0.5));
+    return std::min(std::max(s, 1), settings_.max_step);
+  }
+
+  static Scalar jump(const EdgeParameters<Scalar>& p, Scalar z) {
+    return p.depth_jump + p.depth_jump_quadratic * z * z;
+  }
+
+  // Difference along one axis: centred where both neighbours are consistent, else one-sided.
+  bool difference(std::size_t i, std::ptrdiff_t off, bool has_lo, bool has_hi, Scalar limit,
+                  Scalar d[3]) const {
+    const Scalar z0 = z_[i];
+    const std::size_t lo = std::size_t(std::ptrdiff_t(i) - off),
+                      hi = std::size_t(std::ptrdiff_t(i) + off);
+    const bool okl = has_lo && std::abs(z_[lo] - z0) < limit;  // NaN compares false
+    const bool okh = has_hi && std::abs(z_[hi] - z0) < limit;
+    const std::size_t a = okl ? lo : i, b = okh ? hi : i;
+    if (a == b) return false;
+    d[0] = x_[b] - x_[a];
+    d[1] = y_[b] - y_[a];
+    d[2] = z_[b] - z_[a];
+    return true;
+  }
+
+  void normal_row(int y, int x0, int x1) {
+    const std::size_t w = std::size_t(width_);
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = std::size_t(y) * w + std::size_t(x);
+      const Scalar z0 = z_[i];
+      nx_[i] = ny_[i] = nz_[i] = nan();
+      if (!(z0 > Scalar(0))) continue;
+      bool near = false;
+      const EdgeParameters<Scalar>& p = params_at(i, near);
+      const int k = step_for(p.normal_radius, Scalar(1) / z0);
+      // allowed depth change over k pixels: the jump threshold plus a 70 degree slope
+      const Scalar limit = jump(p, z0) + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
+      Scalar dx[3], dy[3];
+      if (!difference(i, k, x >= k, x + k < int(width_), limit, dx)) continue;
+      if (!difference(i, std::ptrdiff_t(k) * std::ptrdiff_t(w), y >= k, y + k < int(height_), limit,
+                      dy))
+        continue;
+      Scalar n0 = dy[1] * dx[2] - dy[2] * dx[1];
+      Scalar n1 = dy[2] * dx[0] - dy[0] * dx[2];
+      Scalar n2 = dy[0] * dx[1] - dy[1] * dx[0];
+      const Scalar len2 = n0 * n0 + n1 * n1 + n2 * n2;
+      if (!(len2 > abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6))) continue;
+      Scalar inv = Scalar(1) / std::sqrt(len2);  // one division, three products
+      if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Scalar(0)) inv = -inv;  // toward the camera
+      nx_[i] = n0 * inv;
+      ny_[i] = n1 * inv;
+      nz_[i] = n2 * inv;
+    }
+  }
+
+  void edge_row(int y, int x0, int x1, std::int32_t* out, std::size_t& count) {
+    const std::size_t w = std::size_t(width_);
+    const int W = int(width_), H = int(height_);
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = std::size_t(y) * w + std::size_t(x);
+      const Scalar z0 = z_[i];
+      std::uint8_t lab = 0;
+      if (z0 > Scalar(0)) {
+        bool near = false;
+        const EdgeParameters<Scalar>& p = params_at(i, near);
+        if (near) lab |= kNearTable;
+        const Scalar jmp = jump(p, z0);
+        const bool has_n = nx_[i] == nx_[i];
+        if (has_n) lab |= kHasNormal;
+        if (p.depth_edges) {
+          // discontinuity test at two pixels; outside the image counts as "no neighbour"
+          const std::size_t d = 2;
+          const Scalar far = std::numeric_limits<Scalar>::infinity();
+          const Scalar zl = x >= 2 ? z_[i - d] : -far, zr = x + 2 < W ? z_[i + d] : -far;
+          const Scalar zu = y >= 2 ? z_[i - d * w] : -far, zd = y + 2 < H ? z_[i + d * w] : -far;
+          // missing depth (NaN) fails `> 0`; -far marks the image border, which is no edge
+          auto is_edge = [&](Scalar zn) {
+            return zn - z0 > jmp || (p.missing_is_edge && zn != -far && !(zn > Scalar(0)));
+          };
+          if (is_edge(zl) || is_edge(zr) || is_edge(zu) || is_edge(zd)) lab |= kDepthEdge;
+        }
+        if (p.normal_edges && !(lab & kDepthEdge)) {
+          // Ueckermann et al.: the angle between the normals on opposite sides of the pixel
+          const int k = step_for(p.edge_radius, Scalar(1) / z0);
+          const Scalar cos_max = cos_max_[near ? 1 : 0];
+          const Scalar limit = jmp + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
+          const bool hx = x >= k && x + k < W, hy = y >= k && y + k < H;
+          const std::size_t pairs[2][2] = {{i - std::size_t(k), i + std::size_t(k)},
+                                           {i - std::size_t(k) * w, i + std::size_t(k) * w}};
+          for (int q = 0; q < 2; ++q) {
+            if (!(q == 0 ? hx : hy)) continue;
+            const std::size_t a = pairs[q][0], b = pairs[q][1];
+            if (!(std::abs(z_[a] - z0) < limit) || !(std::abs(z_[b] - z0) < limit)) continue;
+            const Scalar c = nx_[a] * nx_[b] + ny_[a] * ny_[b] + nz_[a] * nz_[b];
+            if (c < cos_max) {  // NaN normals compare false
+              lab |= kNormalEdge;
+              break;
+            }
+          }
+        }
+      }
+      labels_[i] = lab;
+      if (lab & (kNormalEdge | kDepthEdge)) out[count++] = std::int32_t(i);
+    }
+  }
+
+  void edge_rows(const PixelRect& r) {
+    const int rows = r.y1 - r.y0;
+    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 8192) {
+      const int mid = r.y0 + rows / 2;
+      std::size_t counts[2] = {0, 0};
+      auto job = [&](int part) {
+        const int a = part == 0 ? r.y0 : mid, b = part == 0 ? mid : r.y1;
+        for (int y = a; y < b; ++y)
+          edge_row(y, r.x0, r.x1, part_edges_[part].data(), counts[part]);
+      };
+      worker_->run(job);
+      for (int part = 0; part < 2; ++part) {
+        std::copy(part_edges_[part].begin(),
+                  part_edges_[part].begin() + std::ptrdiff_t(counts[part]),
+                  edges_.begin() + std::ptrdiff_t(edge_count_));
+        edge_count_ += counts[part];
+      }
+    } else {
+      std::size_t count = 0;
+      for (int y = r.y0; y < r.y1; ++y)
+        edge_row(y, r.x0, r.x1, edges_.data() + edge_count_, count);
+      edge_count_ += count;
+    }
+  }
+
+  EdgeDetectorSettings<Scalar> settings_;
+  std::unique_ptr<detail::WorkerPair> worker_;
+  Index width_ = 0, height_ = 0;
+  Scalar focal_ = Scalar(525), inv_focal_ = Scalar(1) / Scalar(525);
+  Scalar cos_max_[2] = {Scalar(0), Scalar(0)};
+  std::vector<Scalar> rx_, ry_, rz_, x_, y_, z_, nx_, ny_, nz_, hs_, hc_;
+  std::vector<std::uint8_t> labels_;
+  std::vector<std::int32_t> edges_;
+  std::vector<std::int32_t> part_edges_[2];
+  std::vector<PixelRect> rects_;
+  std::vector<std::size_t> offsets_;
+  std::size_t rect_count_ = 0, edge_count_ = 0;
+};
+
+}  // namespace abcm::perception

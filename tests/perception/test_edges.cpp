@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <abcm/perception.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "synthetic.hpp"
+
+namespace ap = abcm::perception;
+
+namespace {
+
+// Annulus (inner 8 cm, outer 15 cm) 10 cm above a table at 1.2 m, seen from above.
+std::vector<abcm_test::Annulus> ring_scene(const Eigen::Vector3d& centre = {0.0, 0.0, 1.1}) {
+  return {{centre, Eigen::Vector3d::UnitZ(), 0.08, 0.15}};
+}
+
+}  // namespace
+
+TEST_CASE("organized cloud views wrap memory without copying", "[perception][cloud]") {
+  auto xyz = abcm_test::render(ring_scene(), 1.2, 64, 48);
+  const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 64, 48);
+  CHECK(cloud.width() == 64);
+  CHECK(cloud.height() == 48);
+  CHECK(cloud.data(5, 7) == xyz.col(7 * 64 + 5).data());
+  xyz(2, 7 * 64 + 5) = 2.5f;  // the view sees the user's change
+  CHECK(cloud.point(5, 7)(2) == 2.5f);
+
+  // A PCL PointXYZRGBA-like layout: 8 floats per point, colour bytes b, g, r, a at 16.
+  struct alignas(16) Pcl {
+    float x, y, z, pad;
+    std::uint8_t b, g, r, a;
+    float pad2[3];
+  };
+  static_assert(sizeof(Pcl) == 32, "layout");
+  std::vector<Pcl> pts(6);
+  for (int i = 0; i < 6; ++i)
+    pts[std::size_t(i)] = Pcl{float(i), 0.f, 1.f, 1.f, 10, 20, std::uint8_t(30 + i), 255, {}};
+  const auto pcl = ap::OrganizedCloud<float>::from_pcl_xyzrgba(pts.data(), 3, 2);
+  CHECK(pcl.point(2, 1)(0) == 5.f);
+  CHECK(int(pcl.colour(2, 1, 0)) == 35);
+  CHECK(int(pcl.colour(2, 1, 2)) == 10);
+
+  // Depth image + intrinsics: points are back-projected on access.
+  std::vector<std::uint16_t> depth(64 * 48, 1000);
+  depth[3] = 0;
+  ap::PinholeIntrinsics<float> k{50.f, 50.f, 32.f, 24.f};
+  ap::DepthImageCloud<float, std::uint16_t> dc(depth.data(), 64, 48, k, 0.001f);
+  CHECK(dc.point(42, 24)(0) == Approx(0.2f));
+  CHECK(dc.point(42, 24)(2) == Approx(1.0f));
+  CHECK_FALSE(dc.valid(3, 0));
+  const auto est = ap::estimate_intrinsics(dc);
+  CHECK(est.fx == Approx(50.f).epsilon(1e-3));
+  CHECK(est.cy == Approx(24.f).margin(1e-2));
+  CHECK_THROWS_AS(ap::OrganizedCloud<float>(nullptr, 4, 4), std::invalid_argument);
+}
+
+TEMPLATE_TEST_CASE("edges: rims are depth edges, creases normal edges, flat areas none",
+                   "[perception][edges]", float, double) {
+  using S = TestType;
+  const auto xyzf = abcm_test::render(ring_scene(), 1.2, 640, 480, 0.0015, 3);
+  const Eigen::Matrix<S, 3, Eigen::Dynamic> xyz = xyzf.cast<S>();
+  const auto cloud = ap::OrganizedCloud<S>::from_packed(xyz, 640, 480);
+  ap::EdgeDetector<S> det;
+  const ap::PinholeIntrinsics<S> k;
+  det.detect(cloud, k);
+  REQUIRE(det.edge_count() > 0);
+  // Every edge point lies near one of the two rims (or is the table at the hole's
+  // boundary, which is an occluded side and must not be reported).
+  std::size_t inner = 0, outer = 0, other = 0;
+  for (std::size_t e = 0; e < det.edge_count(); ++e) {
+    const Eigen::Matrix<S, 3, 1> p = det.point(det.edges()[e]);
+    const double r = std::hypot(double(p(0)), double(p(1)));
+    if (std::abs(double(p(2)) - 1.1) < 0.02 && std::abs(r - 0.08) < 0.01)
+      ++inner;
+    else if (std::abs(double(p(2)) - 1.1) < 0.02 && std::abs(r - 0.15) < 0.01)
+      ++outer;
+    else
+      ++other;
+  }
+  // the inner rim is 2 pi 0.08 m long, about 230 pixels at 1.1 m
+  CHECK(inner > 200);
+  CHECK(outer > 300);
+  CHECK(other < det.edge_count() / 50);
+  // flat, noisy surfaces have normals pointing at the camera
+  const abcm::Index centre_table = 240 * 640 + 320;  // inside the hole: the table
+  CHECK(det.normal(centre_table)(2) < S(-0.95));
+  CHECK((det.label(centre_table) & ap::kHasNormal) != 0);
+  CHECK(det.normal_count() > 250000);
+
+  // A roof crease (two planes at +-30 degrees) is found by the normal-angle test.
+  Eigen::Matrix<S, 3, Eigen::Dynamic> roof(3, 640 * 480);
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const S dx = (S(u) - k.cx) / k.fx, dy = (S(v) - k.cy) / k.fy;
+      // z = 1 + 0.577 |x|  (ridge along y, pointing away from the camera)
+      const S t = S(1) / (S(1) - S(0.57735) * std::abs(dx));
+      roof.col(v * 640 + u) << t * dx, t * dy, t;
+    }
+  det.detect(ap::OrganizedCloud<S>::from_packed(roof, 640, 480), k);
+  std::size_t ridge = 0;
+  for (std::size_t e = 0; e < det.edge_count(); ++e) {
+    ridge += (std::abs(det.point(det.edges()[e])(0)) < S(0.02)) ? 1 : 0;
+    CHECK((det.label(det.edges()[e]) & ap::kNormalEdge) != 0);
+  }
+  CHECK(ridge > 400);
+  CHECK(ridge == det.edge_count());
+}
+
+TEST_CASE("edges: thresholds are metric, two threads agree, ROI matches full frame",
+          "[perception][edges]") {
+  // The same ring at 0.8 m and at 1.6 m: the rim is found at both depths.
+  for (double z : {0.8, 1.6}) {
+    const auto xyz = abcm_test::render(ring_scene({0.0, 0.0, z}), z + 0.1, 640, 480, 0.0015, 5);
+    ap::EdgeDetector<float> det;
+    det.detect(ap::OrganizedCloud<float>::from_packed(xyz, 640, 480), {});
+    std::size_t inner = 0;
+    for (std::size_t e = 0; e < det.edge_count(); ++e) {
+      const auto p = det.point(det.edges()[e]);
+      inner +=
+          std::abs(std::hypot(p(0), p(1)) - 0.08f) < 0.01f && std::abs(p(2) - float(z)) < 0.02f;
+    }
+    const double expected = 2 * EIGEN_PI * 0.08 * 525 / z;  // rim length in pixels
+    CHECK(double(inner) > 0.8 * expected);
+  }
+  const auto xyz = abcm_test::render(ring_scene(), 1.2, 640, 480, 0.0015, 9);
+  const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
+  ap::EdgeDetector<float> one;
+  ap::EdgeDetectorSettings<float> s2;
+  s2.threads = 2;
+  ap::EdgeDetector<float> two(s2);
+  one.detect(cloud, {});
+  two.detect(cloud, {});
+  REQUIRE(one.edge_count() == two.edge_count());
+  for (std::size_t e = 0; e < one.edge_count(); ++e)
+    REQUIRE(one.edges()[e] == two.edges()[e]);
+  // ROI: a rectangle around the hole only; its edges are exactly the full frame's there.
+  const ap::PixelRect roi{250, 170, 390, 310};
+  two.detect(cloud, {}, &roi, 1);
+  std::size_t in_full = 0;
+  for (std::size_t e = 0; e < one.edge_count(); ++e) {
+    const int i = one.edges()[e], u = i % 640, v = i / 640;
+    in_full += u >= roi.x0 && u < roi.x1 && v >= roi.y0 && v < roi.y1;
+  }
+  CHECK(two.edge_count(0) == in_full);
+  CHECK(in_full > 200);
+}
+
+TEST_CASE("edges: the near-table parameter set finds the weak edge of flat cloth",
+          "[perception][edges]") {
+  // A 4 mm thick cloth disc lying on the table: too weak for the general parameters.
+  const double table = 1.0;
+  const auto xyz =
+      abcm_test::render({{{0.0, 0.0, table - 0.004}, Eigen::Vector3d::UnitZ(), 0.0, 0.1}}, table,
+                        640, 480, 0.0005, 4);
+  const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
+  auto count_rim = [&](const ap::EdgeDetector<float>& det) {
+    std::size_t n = 0;
+    for (std::size_t e = 0; e < det.edge_count(); ++e) {
+      const auto p = det.point(det.edges()[e]);
+      n += std::abs(std::hypot(p(0), p(1)) - 0.1f) < 0.01f;
+    }
+    return n;
+  };
+  ap::EdgeDetector<float> general;
+  general.detect(cloud, {});
+  ap::EdgeDetectorSettings<float> s;
+  s.use_table = true;
+  s.table = {Eigen::Vector3f(0, 0, float(table)), Eigen::Vector3f::UnitZ(), 0.f};
+  ap::EdgeDetector<float> tabled(s);
+  tabled.detect(cloud, {});
+  CHECK(count_rim(general) < 50);
+  CHECK(count_rim(tabled) > 250);
+  CHECK((tabled.label(240 * 640 + 320) & ap::kNearTable) != 0);
+}
+
+TEST_CASE("edges: clouds full of NaN give no edges and no NaN normals counted",
+          "[perception][edges]") {
+  Eigen::Matrix<float, 3, Eigen::Dynamic> xyz(3, 640 * 480);
+  xyz.setConstant(std::numeric_limits<float>::quiet_NaN());
+  ap::EdgeDetector<float> det;
+  det.detect(ap::OrganizedCloud<float>::from_packed(xyz, 640, 480), {});
+  CHECK(det.edge_count() == 0);
+  CHECK(det.normal_count() == 0);
+  CHECK_THROWS_AS(det.detect(ap::OrganizedCloud<float>::from_packed(xyz, 640, 480),
+                             ap::PinholeIntrinsics<float>{0.f, 0.f, 0.f, 0.f}),
+                  std::invalid_argument);
+}
