@@ -8,3 +8,4 @@
 
 #include "io/error.hpp"
 #include "io/json.hpp"
+#include "io/png.hpp"
