@@ -19,6 +19,21 @@
 /// };
 /// @endcode
 ///
+/// `x` is a 3 x M matrix of all positions (M >= every particle index), `g` a
+/// 3 x size() matrix (fixed-size for a fixed arity, an `Eigen::Ref` otherwise)
+/// whose every column `evaluate` must write. `value` and `evaluate` must return
+/// the same C. Write constants as `Scalar(k)` so that the type also works with
+/// `Eigen::AutoDiffScalar` (the tests check gradients that way).
+///
+/// Optionally a type may also provide a closed-form rigid projection, which
+/// the solver then calls instead of evaluate() whenever `settings.compliance`
+/// is 0 (it must apply exactly Eq. 1 with inverse masses, see
+/// project_pbd(); it is where a kind can skip a satisfied inequality cheaply):
+///
+/// @code
+///   template <class X, class W> abcm::ProjectionResult<Scalar> project(X& x, const W& w) const;
+/// @endcode
+///
 /// Constraints read positions by global particle index, so one type serves
 /// boundary components, skeletons and the attachments between them. They never
 /// return NaN: degenerate geometry yields a finite value and a zero (or finite)
@@ -26,6 +41,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "../config.hpp"
 
@@ -78,5 +96,96 @@ bool is_satisfied(ConstraintKind kind, Scalar c) {
       return c == Scalar(0);
   }
 }
+
+/// @brief Outcome of projecting one constraint (see project_pbd()).
+template <class Scalar>
+struct ProjectionResult {
+  /// Violation before the projection (violation() of the kind and value; 0 = satisfied).
+  Scalar violation = Scalar(0);
+  /// True when points were moved (false if satisfied, all involved points are
+  /// pinned, or the gradient vanishes).
+  bool moved = false;
+};
+
+/// @brief \f$ \sum_k w_{p_k} |\nabla_{p_k} C|^2 \f$, the denominator of Eq. (1) generalised
+/// with inverse masses, for the 3 x n gradient `g` of constraint `c`.
+template <class C, class W, class G>
+typename C::Scalar weighted_gradient_norm(const C& c, const W& w, const G& g) {
+  using Scalar = typename C::Scalar;
+  Scalar denom(0);
+  for (Index k = 0; k < g.cols(); ++k)
+    denom += w[c.particle(k)] * g.col(k).squaredNorm();
+  return denom;
+}
+
+/// @brief Moves every particle of `c` by \f$ \Delta p_k = \mathrm{step}\; w_{p_k} \nabla_{p_k} C
+/// \f$.
+template <class C, class X, class W, class G>
+void apply_gradient_step(const C& c, X& x, const W& w, const G& g, typename C::Scalar step) {
+  for (Index k = 0; k < g.cols(); ++k) {
+    const Index p = c.particle(k);
+    x.col(p) += (step * w[p]) * g.col(k);
+  }
+}
+
+namespace detail {
+/// Smallest denominator of Eq. (1) the solver divides by; below it nothing can move.
+template <class Scalar>
+constexpr Scalar min_projection_denominator() {
+  return Eigen::NumTraits<Scalar>::epsilon() * Eigen::NumTraits<Scalar>::epsilon();
+}
+}  // namespace detail
+
+/// @brief The rigid (PBD) projection of Eq. (1) generalised with inverse masses,
+/// \f$ \Delta p_k = -c_s\, w_{p_k} \frac{C}{\sum_j w_{p_j} |\nabla_{p_j} C|^2} \nabla_{p_k} C \f$,
+/// given the value `value` and the 3 x size() gradient `g` of constraint `c`.
+///
+/// Does nothing when `c` is satisfied, when every involved particle is pinned
+/// (w = 0) or the gradient vanishes, or when the step would not be finite.
+/// @return the violation before the projection and whether points moved.
+template <class C, class X, class W, class G>
+ProjectionResult<typename C::Scalar> project_pbd(const C& c, X& x, const W& w, const G& g,
+                                                 typename C::Scalar value) {
+  using Scalar = typename C::Scalar;
+  ProjectionResult<Scalar> result;
+  result.violation = violation(c.kind(), value);
+  if (!(result.violation > Scalar(0))) return result;  // satisfied (or NaN: never propagate it)
+  const Scalar denom = weighted_gradient_norm(c, w, g);
+  if (!(denom > detail::min_projection_denominator<Scalar>())) return result;
+  const Scalar step = -c.settings.strength * value / denom;
+  using std::isfinite;
+  if (!isfinite(step)) return result;
+  apply_gradient_step(c, x, w, g, step);
+  result.moved = true;
+  return result;
+}
+
+namespace detail {
+template <class C, class = void>
+struct meets_constraint_requirements : std::false_type {};
+template <class C>
+struct meets_constraint_requirements<
+    C, std::void_t<
+           typename C::Scalar, decltype(C::arity), decltype(std::declval<const C&>().settings),
+           decltype(std::declval<const C&>().kind()), decltype(std::declval<const C&>().size()),
+           decltype(std::declval<const C&>().particle(Index(0)))>>
+    : std::bool_constant<
+          std::is_same_v<std::decay_t<decltype(std::declval<const C&>().kind())>, ConstraintKind>> {
+};
+
+template <class C, class X, class W, class = void>
+struct has_rigid_projection : std::false_type {};
+template <class C, class X, class W>
+struct has_rigid_projection<C, X, W,
+                            std::void_t<decltype(std::declval<const C&>().project(
+                                std::declval<X&>(), std::declval<const W&>()))>> : std::true_type {
+};
+}  // namespace detail
+
+/// @brief True when `C` has the members the solver needs (Scalar, arity, settings,
+/// kind(), size(), particle(k)); value() and evaluate() are templates and are
+/// checked when the solver instantiates them.
+template <class C>
+constexpr bool is_constraint_v = detail::meets_constraint_requirements<C>::value;
 
 }  // namespace abcm

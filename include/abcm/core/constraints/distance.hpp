@@ -3,6 +3,7 @@
 /// @brief C1: distance between two particles, exact or within a stretch tolerance (Eq. 2-4).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -17,24 +18,30 @@ namespace abcm {
 /// (d is the distance at initialisation). With `min_length` < `max_length` it
 /// is the pair of inequalities "stretch tolerance" of Sec. IV, written as one
 /// function: \f$ C = |p_1 - p_2| - \mathrm{clamp}(|p_1 - p_2|, d_{min}, d_{max}) \f$, zero inside
-/// the band, so a length within tolerance is never touched.
-/// Coincident points give C = -d_min and a zero gradient (no direction to push).
+/// the band (where its gradient is zero too), so a length within tolerance is
+/// never touched.
+///
+/// Coincident points (\f$ |p_1 - p_2|^2 \f$ below detail::tiny_squared_norm()) give
+/// \f$ C = -d_{min} \f$ and the gradient \f$ \pm e_x \f$: a fixed, deterministic direction
+/// to separate them along, never NaN.
 template <class Scalar_>
 struct DistanceConstraint {
+  /// Scalar type (float, double or an automatic-differentiation scalar).
   using Scalar = Scalar_;
+  /// Two particles.
   static constexpr int arity = 2;
 
   std::array<Index, 2> particles{};     ///< store indices of p1 and p2
-  Scalar min_length = Scalar(0);        ///< d_min (= d for the equality)
-  Scalar max_length = Scalar(0);        ///< d_max (= d for the equality)
+  Scalar min_length = Scalar(0);        ///< d_min (= d for the equality), >= 0
+  Scalar max_length = Scalar(0);        ///< d_max (= d for the equality), >= d_min
   ConstraintSettings<Scalar> settings;  ///< strength and compliance
 
-  /// Equality constraint with rest length `d`.
+  /// Equality constraint with rest length `d` (Eq. 2).
   static DistanceConstraint equality(Index a, Index b, Scalar d,
                                      ConstraintSettings<Scalar> s = {}) {
     return DistanceConstraint{{a, b}, d, d, s};
   }
-  /// Tolerance band [d_min, d_max].
+  /// Tolerance band [d_min, d_max] (the stretch tolerance of Sec. IV).
   static DistanceConstraint band(Index a, Index b, Scalar d_min, Scalar d_max,
                                  ConstraintSettings<Scalar> s = {}) {
     return DistanceConstraint{{a, b}, d_min, d_max, s};
@@ -50,7 +57,6 @@ struct DistanceConstraint {
   /// \f$ C_1 \f$ at positions `x`.
   template <class X>
   Scalar value(const X& x) const {
-    using std::sqrt;
     const Scalar len = (x.col(particles[0]) - x.col(particles[1])).norm();
     return len - clamp_length(len);
   }
@@ -62,19 +68,63 @@ struct DistanceConstraint {
     const Vec3<Scalar> d = x.col(particles[0]) - x.col(particles[1]);
     const Scalar sq = d.squaredNorm();
     if (!(sq > detail::tiny_squared_norm<Scalar>())) {
-      g.setZero();
+      g.col(0) = Vec3<Scalar>::UnitX();
+      g.col(1) = -Vec3<Scalar>::UnitX();
       return -min_length;
     }
     const Scalar len = sqrt(sq);
+    const Scalar c = len - clamp_length(len);
+    if (c == Scalar(0) && len > min_length && len < max_length) {
+      g.setZero();  // strictly inside the tolerance band: C is flat
+      return c;
+    }
     const Vec3<Scalar> n = d / len;
     g.col(0) = n;
     g.col(1) = -n;
-    return len - clamp_length(len);
+    return c;
+  }
+
+  /// @brief Closed-form rigid projection (Eq. 1 with inverse masses; used by the solver
+  /// when `settings.compliance` is 0): with \f$ |\nabla C_1| = 1 \f$ the correction is
+  /// \f$ \Delta p_{1,2} = \mp c_s \frac{w_{1,2}\, C_1}{w_1 + w_2} \frac{p_1 - p_2}{|p_1 - p_2|}
+  /// \f$. One square root and one division; equal to project_pbd() with evaluate() up to rounding.
+  template <class X, class W>
+  EIGEN_STRONG_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
+    using std::sqrt;
+    const Index i = particles[0];
+    const Index j = particles[1];
+    const Vec3<Scalar> d = x.col(i) - x.col(j);
+    const Scalar sq = d.squaredNorm();
+    if (!(sq > detail::tiny_squared_norm<Scalar>())) return project_generic(x, w);  // coincident
+    const Scalar len = sqrt(sq);
+    ProjectionResult<Scalar> result;
+    const Scalar c = len - clamp_length(len);
+    using std::abs;
+    result.violation = abs(c);  // branch-free: the sign of c is unpredictable
+    const Scalar wi = w[i];
+    const Scalar wj = w[j];
+    const Scalar wsum = wi + wj;
+    if (c == Scalar(0) || !(wsum > detail::min_projection_denominator<Scalar>())) return result;
+    const Scalar f = -settings.strength * c / (wsum * len);
+    x.col(i) += (f * wi) * d;
+    x.col(j) -= (f * wj) * d;
+    result.moved = true;
+    return result;
   }
 
  private:
-  Scalar clamp_length(Scalar len) const {
-    return len < min_length ? min_length : (len > max_length ? max_length : len);
+  /// project_pbd() with evaluate(): the rare path (coincident points, NaN), kept out of line.
+  template <class X, class W>
+  EIGEN_DONT_INLINE ProjectionResult<Scalar> project_generic(X& x, const W& w) const {
+    Eigen::Matrix<Scalar, 3, 2> g;
+    const Scalar c = evaluate(x, g);
+    return project_pbd(*this, x, w, g, c);
+  }
+  // min/max, not nested conditionals: they compile to branch-free minsd/maxsd.
+  Scalar clamp_length(const Scalar& len) const {
+    using std::max;
+    using std::min;
+    return min(max(len, min_length), max_length);
   }
 };
 

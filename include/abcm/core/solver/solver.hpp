@@ -176,7 +176,8 @@ class Solver {
  private:
   template <class V, class F>
   static void for_each_in(V& v, F& f) {
-    for (auto& c : v) f(c);
+    for (auto& c : v)
+      f(c);
   }
 
   void reset_multipliers() {
@@ -209,9 +210,16 @@ class Solver {
       auto& lambdas = std::get<I>(multipliers_);
       if (lambdas.size() != group.size()) lambdas.assign(group.size(), Scalar(0));
       const std::size_t n = group.size();
+      const C* cs = group.data();
+      Scalar* ls = lambdas.data();
+      // Locals, not the references: a store to x must not force them through memory.
+      Scalar local_max = sweep_max;
+      std::size_t local_moved = moved;
       for (std::size_t k = 0; k < n; ++k) {
-        project<C>(group[k], x, w, inv_dt2, lambdas[k], sweep_max, moved);
+        project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
       }
+      sweep_max = local_max;
+      moved = local_moved;
       sweep_group<I + 1>(x, w, inv_dt2, sweep_max, moved);
     }
   }
@@ -219,46 +227,51 @@ class Solver {
   template <class C>
   void project(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& lambda,
                Scalar& sweep_max, std::size_t& moved) {
+    if constexpr (detail::has_rigid_projection<C, Positions, InverseMasses>::value) {
+      if (!(c.settings.compliance > Scalar(0))) {  // the kind's closed-form Eq. (1)
+        const ProjectionResult<Scalar> r = c.project(x, w);
+        if (r.violation > sweep_max) sweep_max = r.violation;
+        moved += r.moved ? 1u : 0u;
+        return;
+      }
+    }
     if constexpr (C::arity == Eigen::Dynamic) {
       const Index n = c.size();
       if (scratch_.cols() < n) scratch_.resize(3, n);
       Eigen::Ref<Positions> g(scratch_.leftCols(n));
-      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g, n);
+      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g);
     } else {
       Eigen::Matrix<Scalar, 3, C::arity> g;
-      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g, Index(C::arity));
+      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g);
     }
   }
 
   template <class C, class G>
   static void project_with(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2,
-                           Scalar& lambda, Scalar& sweep_max, std::size_t& moved, G& g, Index n) {
-    using std::isfinite;
+                           Scalar& lambda, Scalar& sweep_max, std::size_t& moved, G& g) {
     const Scalar value = c.evaluate(x, g);
+    if (!(c.settings.compliance > Scalar(0))) {
+      const ProjectionResult<Scalar> r = project_pbd(c, x, w, g, value);
+      if (r.violation > sweep_max) sweep_max = r.violation;
+      moved += r.moved ? 1u : 0u;
+      return;
+    }
+    // XPBD (Macklin et al. 2016): lambda accumulates over the sweeps of one solve().
     const ConstraintKind kind = c.kind();
     const Scalar viol = violation(kind, value);
     if (!(viol > Scalar(0))) return;  // satisfied (or NaN: never propagate it)
     if (viol > sweep_max) sweep_max = viol;
-    Scalar denom(0);
-    for (Index k = 0; k < n; ++k) denom += w[c.particle(k)] * g.col(k).squaredNorm();
-    if (!(denom > Eigen::NumTraits<Scalar>::epsilon() * Eigen::NumTraits<Scalar>::epsilon()))
-      return;  // nothing can move, or no direction to move in
-    Scalar step;
-    if (c.settings.compliance > Scalar(0)) {
-      const Scalar alpha = c.settings.compliance * inv_dt2;
-      Scalar next = lambda + (-value - alpha * lambda) / (denom + alpha);
-      if (kind == ConstraintKind::LessEqual && next > Scalar(0)) next = Scalar(0);
-      if (kind == ConstraintKind::GreaterEqual && next < Scalar(0)) next = Scalar(0);
-      step = next - lambda;
-      lambda = next;
-    } else {
-      step = -c.settings.strength * value / denom;
-    }
+    const Scalar denom = weighted_gradient_norm(c, w, g);
+    if (!(denom > detail::min_projection_denominator<Scalar>())) return;
+    const Scalar alpha = c.settings.compliance * inv_dt2;
+    Scalar next = lambda + (-value - alpha * lambda) / (denom + alpha);
+    if (kind == ConstraintKind::LessEqual && next > Scalar(0)) next = Scalar(0);
+    if (kind == ConstraintKind::GreaterEqual && next < Scalar(0)) next = Scalar(0);
+    const Scalar step = next - lambda;
+    using std::isfinite;
     if (!isfinite(step)) return;
-    for (Index k = 0; k < n; ++k) {
-      const Index p = c.particle(k);
-      x.col(p) += (step * w[p]) * g.col(k);
-    }
+    lambda = next;
+    apply_gradient_step(c, x, w, g, step);
     ++moved;
   }
 
