@@ -6,4 +6,7 @@
 
 #include "abcm.hpp"
 #include "perception/edges.hpp"
+#include "perception/metrics.hpp"
 #include "perception/organized_cloud.hpp"
+#include "perception/registration.hpp"
+#include "perception/tracker.hpp"

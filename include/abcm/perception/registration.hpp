@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file registration.hpp
+/// @brief Moving an ABCM onto edge points (Sec. VII): reverse ICP (the rigid transform
+/// from the edge points to the model, whose inverse moves the model) and the Voronoi step
+/// (each model point moves toward the centroid of the edge points in its Voronoi region).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "../core/config.hpp"
+
+namespace abcm::perception {
+
+/// @brief Options of reverse_icp().
+template <class Scalar>
+struct IcpSettings {
+  int iterations = 3;  ///< correspondence / alignment rounds
+  /// Correspondences farther than this (m) are ignored (outliers); <= 0 keeps all.
+  Scalar max_distance = Scalar(0.03);
+  /// Stop when an iteration moves the model by less than this (m, largest point motion).
+  Scalar tolerance = Scalar(1e-5);
+  int min_correspondences = 6;  ///< fewer: the model is left unchanged
+};
+
+/// @brief Result of reverse_icp().
+template <class Scalar>
+struct IcpResult {
+  /// Total rigid transform T (edges -> model): \f$ T(e) = R e + t \f$; the model was moved
+  /// by \f$ T^{-1} \f$.
+  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
+  Vec3<Scalar> translation = Vec3<Scalar>::Zero();  ///< t of T
+  Scalar rms_before = Scalar(0);                    ///< RMS edge-to-model distance before (m)
+  Scalar rms_after = Scalar(0);                     ///< RMS edge-to-model distance after (m)
+  int iterations = 0;                               ///< alignment rounds performed
+  Index correspondences = 0;                        ///< inlier edge points of the last round
+  bool moved = false;  ///< false when too few correspondences (model unchanged)
+};
+
+namespace detail {
+
+/// Closest point to `e` on the closed polyline `P` (3 x N), searched on the two segments
+/// around the nearest vertex; returns the squared distance and the nearest vertex index.
+template <class DP, class Scalar>
+Scalar closest_on_loop(const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& e, Vec3<Scalar>& out,
+                       Index& nearest) {
+  const Index n = P.cols();
+  Scalar best = std::numeric_limits<Scalar>::infinity();
+  nearest = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Scalar d = (P.col(i) - e).squaredNorm();
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  out = P.col(nearest);
+  if (n < 2) return best;
+  for (int side = 0; side < 2; ++side) {
+    const Index j = side == 0 ? (nearest + 1) % n : (nearest + n - 1) % n;
+    const Vec3<Scalar> a = P.col(nearest), ab = P.col(j) - a;
+    const Scalar len2 = ab.squaredNorm();
+    if (!(len2 > abcm::detail::tiny_squared_norm<Scalar>())) continue;
+    Scalar t = ab.dot(e - a) / len2;
+    t = t < Scalar(0) ? Scalar(0) : (t > Scalar(1) ? Scalar(1) : t);
+    const Vec3<Scalar> q = a + t * ab;
+    const Scalar d = (q - e).squaredNorm();
+    if (d < best) {
+      best = d;
+      out = q;
+    }
+  }
+  return best;
+}
+
+/// Index of the model point nearest to `e` (its Voronoi region) and the squared distance.
+template <class DP, class Scalar>
+Index nearest_point(const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& e, Scalar& d2) {
+  Index nearest = -1;
+  d2 = std::numeric_limits<Scalar>::infinity();
+  for (Index i = 0; i < P.cols(); ++i) {
+    const Scalar d = (P.col(i) - e).squaredNorm();
+    if (d < d2) {
+      d2 = d;
+      nearest = i;
+    }
+  }
+  return nearest;
+}
+
+}  // namespace detail
+
+/// @brief Reverse ICP (Sec. VII, footnote 3): finds the rigid transform T taking the edge
+/// points E to the model (point-to-polyline correspondences, Kabsch / SVD alignment) and
+/// applies \f$ T^{-1} \f$ to the model, so the model moves onto the edges as a rigid body.
+///
+/// Allocation-free. Non-finite edge points are skipped; with fewer than
+/// `min_correspondences` inliers the model is left unchanged (`moved = false`).
+/// @param model 3 x N closed chain (modified in place), N >= 2.
+/// @param edges 3 x M edge points.
+template <class Scalar, class DE>
+IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE>& edges,
+                              const IcpSettings<Scalar>& settings = {}) {
+  IcpResult<Scalar> result;
+  if (model.cols() < 2 || edges.cols() == 0 || !model.allFinite()) return result;
+  const Scalar max_d2 = settings.max_distance > Scalar(0)
+                            ? settings.max_distance * settings.max_distance
+                            : std::numeric_limits<Scalar>::infinity();
+  Eigen::Matrix3d R_total = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_total = Eigen::Vector3d::Zero();
+  for (int it = 0; it < std::max(1, settings.iterations); ++it) {
+    // Accumulate in double: sums of ~1 m coordinates over many points.
+    Eigen::Vector3d se = Eigen::Vector3d::Zero(), sc = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sec = Eigen::Matrix3d::Zero();
+    double sq = 0.0;
+    Index m = 0;
+    for (Index k = 0; k < edges.cols(); ++k) {
+      const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+      if (!e.allFinite()) continue;
+      Vec3<Scalar> c;
+      Index nearest;
+      const Scalar d2 = detail::closest_on_loop(model, e, c, nearest);
+      if (!(d2 <= max_d2)) continue;
+      const Eigen::Vector3d ed = e.template cast<double>(), cd = c.template cast<double>();
+      se += ed;
+      sc += cd;
+      sec += ed * cd.transpose();
+      sq += double(d2);
+      ++m;
+    }
+    if (it == 0) result.rms_before = Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
+    result.correspondences = m;
+    if (m < std::max(3, settings.min_correspondences)) break;
+    const Eigen::Vector3d me = se / double(m), mc = sc / double(m);
+    const Eigen::Matrix3d H = sec - double(m) * me * mc.transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
+    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    const Eigen::Vector3d t = mc - R * me;
+    if (!R.allFinite() || !t.allFinite()) break;
+    // model <- T^{-1}(model) = R^T (p - t)
+    const Eigen::Matrix<Scalar, 3, 3> Rt = R.transpose().cast<Scalar>();
+    const Vec3<Scalar> ts = t.cast<Scalar>();
+    Scalar motion(0);
+    for (Index i = 0; i < model.cols(); ++i) {
+      const Vec3<Scalar> p = model.col(i);
+      const Vec3<Scalar> q = Rt * (p - ts);
+      motion = std::max(motion, (q - p).squaredNorm());
+      model.col(i) = q;
+    }
+    R_total = R * R_total;
+    t_total = R * t_total + t;
+    result.moved = true;
+    ++result.iterations;
+    if (std::sqrt(motion) < settings.tolerance) break;
+  }
+  // residual after alignment
+  double sq = 0.0;
+  Index m = 0;
+  for (Index k = 0; k < edges.cols(); ++k) {
+    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+    if (!e.allFinite()) continue;
+    Vec3<Scalar> c;
+    Index nearest;
+    const Scalar d2 = detail::closest_on_loop(model, e, c, nearest);
+    if (!(d2 <= max_d2)) continue;
+    sq += double(d2);
+    ++m;
+  }
+  result.rms_after = Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
+  result.rotation = R_total.cast<Scalar>();
+  result.translation = t_total.cast<Scalar>();
+  return result;
+}
+
+/// @brief Scratch buffers of voronoi_step() (reuse one per model to avoid allocation).
+template <class Scalar>
+struct VoronoiWorkspace {
+  Points3<Scalar> sums;     ///< per model point: sum of its edge points
+  std::vector<int> counts;  ///< per model point: number of its edge points
+};
+
+/// @brief The Voronoi step (Sec. VII): every model point whose Voronoi region (the space
+/// closer to it than to any other model point) holds edge points moves by
+/// `gain` times the vector to their centroid; points with an empty region stay.
+/// @param model 3 x N points (modified in place).
+/// @param edges 3 x M edge points (non-finite ones are skipped).
+/// @param gain in [0, 1]: 1 moves onto the centroid.
+/// @param max_distance edge points farther than this from their model point are ignored
+///        (<= 0: none ignored).
+/// @return the number of model points moved.
+template <class Scalar, class DE>
+Index voronoi_step(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE>& edges,
+                   Scalar gain, VoronoiWorkspace<Scalar>& ws, Scalar max_distance = Scalar(0)) {
+  const Index n = model.cols();
+  if (n == 0 || edges.cols() == 0) return 0;
+  if (ws.sums.cols() < n) ws.sums.resize(3, n);
+  if (Index(ws.counts.size()) < n) ws.counts.resize(std::size_t(n));
+  ws.sums.leftCols(n).setZero();
+  std::fill(ws.counts.begin(), ws.counts.begin() + n, 0);
+  const Scalar max_d2 = max_distance > Scalar(0) ? max_distance * max_distance
+                                                 : std::numeric_limits<Scalar>::infinity();
+  for (Index k = 0; k < edges.cols(); ++k) {
+    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+    if (!e.allFinite()) continue;
+    Scalar d2;
+    const Index i = detail::nearest_point(model, e, d2);
+    if (i < 0 || !(d2 <= max_d2)) continue;
+    ws.sums.col(i) += e;
+    ++ws.counts[std::size_t(i)];
+  }
+  Index moved = 0;
+  for (Index i = 0; i < n; ++i) {
+    const int c = ws.counts[std::size_t(i)];
+    if (c == 0) continue;
+    const Vec3<Scalar> centroid = ws.sums.col(i) / Scalar(c);
+    model.col(i) += gain * (centroid - model.col(i));
+    ++moved;
+  }
+  return moved;
+}
+
+/// Same as voronoi_step() above with its own (allocating) workspace.
+template <class Scalar, class DE>
+Index voronoi_step(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE>& edges,
+                   Scalar gain, Scalar max_distance = Scalar(0)) {
+  VoronoiWorkspace<Scalar> ws;
+  return voronoi_step<Scalar>(model, edges, gain, ws, max_distance);
+}
+
+}  // namespace abcm::perception

@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file tracker.hpp
+/// @brief The per-frame tracking loop of Sec. VII for a whole Garment: edges in the region of
+/// interest of every opening, reverse ICP, the Voronoi step, on-off occlusion, and one
+/// constraint solve for the openings and the skeleton.
+#pragma once
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "../core/models/garment.hpp"
+#include "edges.hpp"
+#include "registration.hpp"
+
+namespace abcm::perception {
+
+/// @brief Settings of a Tracker. Lengths in metres.
+template <class Scalar>
+struct TrackerSettings {
+  PinholeIntrinsics<Scalar> intrinsics;  ///< the camera
+  /// Camera pose in the model frame: \f$ p_{model} = R\, p_{camera} + t \f$.
+  Eigen::Matrix<Scalar, 3, 3> camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
+  Vec3<Scalar> camera_translation = Vec3<Scalar>::Zero();  ///< t of the camera pose
+  EdgeDetectorSettings<Scalar> edges;  ///< edge detector (table plane in the camera frame)
+  Scalar range =
+      Scalar(0.035);        ///< edge points farther than this from every model point are ignored
+  IcpSettings<Scalar> icp;  ///< reverse ICP (max_distance defaults to `range`)
+  bool use_icp = true;      ///< run reverse ICP
+  bool use_voronoi = true;  ///< run the Voronoi step
+  Scalar voronoi_gain = Scalar(0.5);  ///< Voronoi step gain in [0, 1]
+  int min_edge_points = 8;            ///< fewer edge points: the opening is not moved by vision
+  int max_edge_points = 600;          ///< more: a regular subsample is used (bounds the cost)
+  /// An object closer to the camera than a model point by more than this crosses its view ray.
+  Scalar occlusion_margin = Scalar(0.05);
+  int occlusion_min_points = 2;  ///< occluded model points that make the whole opening occluded
+  SolverSettings<Scalar> solver = [] {
+    SolverSettings<Scalar> s;
+    s.iterations = 10;
+    s.measure = false;
+    return s;
+  }();  ///< the constraint solve after the vision step (10 iterations)
+};
+
+/// @brief What the tracker did to one opening in one frame.
+template <class Scalar>
+struct OpeningDiagnostics {
+  int edge_points = 0;                ///< edge points within range (used by ICP and Voronoi)
+  int occluded_points = 0;            ///< model points whose view ray is crossed by another object
+  bool occluded = false;              ///< the opening was not moved by vision (on-off occlusion)
+  bool moved = false;                 ///< vision moved the opening
+  Scalar icp_rms_before = Scalar(0);  ///< RMS edge-to-model distance before ICP (m)
+  Scalar icp_rms_after = Scalar(0);   ///< ... after ICP (m)
+  int voronoi_moved = 0;              ///< model points moved by the Voronoi step
+};
+
+/// @brief Per-frame diagnostics of a Tracker.
+template <class Scalar>
+struct FrameDiagnostics {
+  std::vector<OpeningDiagnostics<Scalar>> openings;  ///< one per opening
+  std::size_t edge_pixels = 0;              ///< edge pixels found in all regions of interest
+  int occluded_openings = 0;                ///< openings not moved by vision
+  Scalar constraint_violation = Scalar(0);  ///< largest violation after the solve
+  double ms_edges = 0, ms_registration = 0, ms_solve = 0, ms_total = 0;  ///< timings
+};
+
+/// @brief Tracks every opening of a Garment (and, through its constraints, the skeleton) in
+/// a stream of organized clouds.
+///
+/// Per frame and opening: project the model into the image; on-off occlusion (another
+/// object in front of a model point by more than `occlusion_margin`: the opening is not
+/// moved by vision); edges in the opening's region of interest; edge points within `range`
+/// of the model; reverse ICP; the Voronoi step; then one constraint solve of the whole
+/// garment. After the first frame of a given size no heap memory is allocated.
+template <class Scalar_>
+class Tracker {
+ public:
+  using Scalar = Scalar_;
+
+  /// @throws std::invalid_argument for bad settings.
+  explicit Tracker(const TrackerSettings<Scalar>& settings = {}) : detector_(settings.edges) {
+    set_settings(settings);
+  }
+
+  /// Replaces the settings. @throws std::invalid_argument for bad values.
+  void set_settings(const TrackerSettings<Scalar>& s) {
+    if (!(s.range > Scalar(0)) || !(s.voronoi_gain >= Scalar(0) && s.voronoi_gain <= Scalar(1)) ||
+        s.min_edge_points < 1 || s.max_edge_points < s.min_edge_points ||
+        !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
+        !(s.intrinsics.fx > Scalar(0)) || !(s.intrinsics.fy > Scalar(0)) ||
+        !s.camera_rotation.allFinite() || !s.camera_translation.allFinite())
+      throw std::invalid_argument("abcm::perception::Tracker: bad settings");
+    settings_ = s;
+    detector_.set_settings(s.edges);
+    edge_buffer_.resize(3, s.max_edge_points);
+  }
+  /// The settings.
+  const TrackerSettings<Scalar>& settings() const { return settings_; }
+  /// The edge detector (its buffers show the last frame's regions of interest).
+  const EdgeDetector<Scalar>& edge_detector() const { return detector_; }
+  /// Diagnostics of the last frame.
+  const FrameDiagnostics<Scalar>& diagnostics() const { return diag_; }
+
+  /// @brief One tracking step of `garment` with the organized cloud of the current frame.
+  /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, ...).
+  template <class Cloud>
+  const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    const std::size_t n_open = std::size_t(garment.opening_count());
+    if (diag_.openings.size() != n_open) diag_.openings.resize(n_open);
+    if (rects_.size() != n_open) rects_.resize(n_open);
+    diag_.occluded_openings = 0;
+    const Eigen::Matrix<Scalar, 3, 3>& R = settings_.camera_rotation;
+    const Vec3<Scalar>& t = settings_.camera_translation;
+    const auto& K = settings_.intrinsics;
+    const int W = int(cloud.width()), H = int(cloud.height());
+
+    // 1. regions of interest and on-off occlusion
+    for (std::size_t k = 0; k < n_open; ++k) {
+      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
+      od = OpeningDiagnostics<Scalar>{};
+      const auto P = garment.opening(Index(k)).component.points(garment.store());
+      Scalar umin = std::numeric_limits<Scalar>::infinity(), vmin = umin, umax = -umin,
+             vmax = -umin, zmin = umin;
+      int in_front = 0;
+      for (Index i = 0; i < P.cols(); ++i) {
+        const Vec3<Scalar> pc = R.transpose() * (Vec3<Scalar>(P.col(i)) - t);
+        Scalar u, v;
+        if (!K.project(pc, u, v)) continue;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+        zmin = std::min(zmin, pc(2));
+        const int ui = int(std::lround(u)), vi = int(std::lround(v));
+        if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
+        const Scalar zo = Scalar(cloud.point(ui, vi)(2));
+        if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
+      }
+      od.occluded_points = in_front;
+      od.occluded = in_front >= settings_.occlusion_min_points;
+      PixelRect r{};
+      if (!od.occluded && zmin < std::numeric_limits<Scalar>::infinity()) {
+        const Scalar margin = settings_.range * K.fx / zmin + Scalar(2);
+        r.x0 = int(std::max(Scalar(0), std::floor(umin - margin)));
+        r.y0 = int(std::max(Scalar(0), std::floor(vmin - margin)));
+        r.x1 = int(std::min(Scalar(W), std::ceil(umax + margin) + Scalar(1)));
+        r.y1 = int(std::min(Scalar(H), std::ceil(vmax + margin) + Scalar(1)));
+        if (r.empty()) r = PixelRect{};
+      }
+      rects_[k] = r;
+      if (od.occluded) ++diag_.occluded_openings;
+    }
+
+    // 2. edges in the regions of interest
+    detector_.detect(cloud, K, rects_.data(), rects_.size());
+    diag_.edge_pixels = detector_.edge_count();
+    const auto t1 = clock::now();
+
+    // 3. per opening: edge points in range, reverse ICP, Voronoi step
+    const Scalar range2 = settings_.range * settings_.range;
+    IcpSettings<Scalar> icp = settings_.icp;
+    if (!(icp.max_distance > Scalar(0))) icp.max_distance = settings_.range;
+    for (std::size_t k = 0; k < n_open; ++k) {
+      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
+      if (od.occluded) continue;
+      auto P = garment.opening(Index(k)).component.points(garment.store());
+      const std::size_t total = detector_.edge_count(k);
+      const std::int32_t* px = detector_.edges(k);
+      // first pass: count in range, to pick a regular subsample stride
+      int m = 0;
+      const std::size_t cap = std::size_t(settings_.max_edge_points);
+      std::size_t in_range = 0;
+      for (std::size_t e = 0; e < total; ++e)
+        in_range += in_range_of(P, px[e], range2) ? 1 : 0;
+      const std::size_t stride = in_range > cap ? (in_range + cap - 1) / cap : 1;
+      std::size_t seen = 0;
+      for (std::size_t e = 0; e < total && m < settings_.max_edge_points; ++e) {
+        Vec3<Scalar> q;
+        if (!in_range_of(P, px[e], range2, &q)) continue;
+        if (seen++ % stride != 0) continue;
+        edge_buffer_.col(m++) = q;
+      }
+      od.edge_points = m;
+      if (m < settings_.min_edge_points) continue;
+      const auto E = edge_buffer_.leftCols(m);
+      if (settings_.use_icp) {
+        const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
+        od.icp_rms_before = res.rms_before;
+        od.icp_rms_after = res.rms_after;
+        od.moved = od.moved || res.moved;
+      }
+      if (settings_.use_voronoi) {
+        od.voronoi_moved =
+            int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
+        od.moved = od.moved || od.voronoi_moved > 0;
+      }
+    }
+    const auto t2 = clock::now();
+
+    // 4. constraint solve of the whole garment (openings, skeleton, attachments)
+    const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
+    diag_.constraint_violation = stats.max_violation_after;
+    const auto t3 = clock::now();
+    const auto ms = [](auto a, auto b) {
+      return std::chrono::duration<double, std::milli>(b - a).count();
+    };
+    diag_.ms_edges = ms(t0, t1);
+    diag_.ms_registration = ms(t1, t2);
+    diag_.ms_solve = ms(t2, t3);
+    diag_.ms_total = ms(t0, t3);
+    return diag_;
+  }
+
+ private:
+  // Is edge pixel `pixel` within `range` of a model point? Writes it in the model frame.
+  template <class DP>
+  bool in_range_of(const Eigen::MatrixBase<DP>& P, std::int32_t pixel, Scalar range2,
+                   Vec3<Scalar>* out = nullptr) const {
+    const Vec3<Scalar> pc = detector_.point(pixel);
+    if (!pc.allFinite()) return false;
+    const Vec3<Scalar> q = settings_.camera_rotation * pc + settings_.camera_translation;
+    Scalar d2;
+    detail::nearest_point(P, q, d2);
+    if (!(d2 <= range2)) return false;
+    if (out) *out = q;
+    return true;
+  }
+
+  TrackerSettings<Scalar> settings_;
+  EdgeDetector<Scalar> detector_;
+  FrameDiagnostics<Scalar> diag_;
+  std::vector<PixelRect> rects_;
+  Points3<Scalar> edge_buffer_;
+  VoronoiWorkspace<Scalar> voronoi_;
+};
+
+}  // namespace abcm::perception
