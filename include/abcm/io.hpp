@@ -9,3 +9,5 @@
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "io/png.hpp"
+#include "io/point_cloud.hpp"
+#include "io/pcd.hpp"

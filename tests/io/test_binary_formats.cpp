@@ -3,14 +3,18 @@
 // malformed input).
 #include <zlib.h>
 
+#include <abcm/io/pcd.hpp>
 #include <abcm/io/png.hpp>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -486,4 +490,455 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
   CHECK_THROWS_WITH(abcm::io::encode_png(inconsistent), Catch::Contains("expected width"));
   CHECK_THROWS_AS(abcm::io::encode_png(Image8(0, 4, 3)), IoError);
   CHECK_THROWS_AS(abcm::io::encode_png(Image8(2, 2, 5)), IoError);
+}
+
+// ===========================================================================
+// PCD
+// ===========================================================================
+namespace {
+
+// Independent, test-only LZF decoder (the reference is liblzf's lzf_d.c semantics).
+Bytes test_lzf_decode(const std::uint8_t* in, std::size_t n) {
+  Bytes out;
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned c = in[i++];
+    if (c < 32) {
+      out.insert(out.end(), in + i, in + i + c + 1);
+      i += c + 1;
+    } else {
+      std::size_t len = c >> 5;
+      if (len == 7) len += in[i++];
+      const std::size_t back = ((c & 31u) << 8) + in[i++] + 1;
+      REQUIRE(back <= out.size());
+      const std::size_t from = out.size() - back;
+      for (std::size_t k = 0; k < len + 2; ++k)
+        out.push_back(out[from + k]);
+    }
+  }
+  return out;
+}
+
+// Test-only LZF encoder that emits literal runs only (a valid, trivially simple stream).
+Bytes test_lzf_literals(const Bytes& in) {
+  Bytes out;
+  for (std::size_t i = 0; i < in.size(); i += 32) {
+    const std::size_t k = std::min<std::size_t>(32, in.size() - i);
+    out.push_back(std::uint8_t(k - 1));
+    out.insert(out.end(), in.begin() + long(i), in.begin() + long(i + k));
+  }
+  return out;
+}
+
+void put_le(Bytes& b, std::uint64_t v, int size) {
+  for (int i = 0; i < size; ++i)
+    b.push_back(std::uint8_t(v >> (8 * i)));
+}
+
+template <class Scalar>
+abcm::io::PointCloud<Scalar> random_cloud(Index w, Index h, bool colour, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-2.0, 2.0);
+  abcm::io::PointCloud<Scalar> c(w, h, colour);
+  for (Index i = 0; i < c.size(); ++i) {
+    if (rng() % 5 == 0) continue;  // missing: NaN
+    c.xyz.col(i) << Scalar(uni(rng)), Scalar(uni(rng)), Scalar(1 + uni(rng) * 0.25);
+  }
+  for (auto& b : c.rgba)
+    b = std::uint8_t(rng());
+  c.viewpoint = {0.5, -1, 2, 1, 0, 0, 0};
+  return c;
+}
+
+template <class Scalar>
+bool same_points(const abcm::io::PointCloud<Scalar>& a, const abcm::io::PointCloud<Scalar>& b) {
+  if (a.width != b.width || a.height != b.height || a.xyz.cols() != b.xyz.cols()) return false;
+  for (Index i = 0; i < a.xyz.cols(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Scalar x = a.xyz(k, i), y = b.xyz(k, i);
+      if (!(x == y || (std::isnan(x) && std::isnan(y)))) return false;
+    }
+  return true;
+}
+
+abcm::io::PointCloudf decode_pcd(const Bytes& b) {
+  return abcm::io::decode_pcd<float>(b.data(), b.size(), "mem.pcd");
+}
+
+Bytes text_bytes(const std::string& s) {
+  return Bytes(s.begin(), s.end());
+}
+
+}  // namespace
+
+TEST_CASE("pcd: LZF compressor output decodes with an independent decoder", "[io][pcd]") {
+  std::mt19937 rng(7);
+  std::vector<Bytes> inputs = {Bytes{}, Bytes{42}, Bytes(5000, 0), Bytes(100000, 0)};
+  Bytes mixed;
+  for (int i = 0; i < 200000; ++i)
+    mixed.push_back(std::uint8_t(i % 3000 < 1500 ? (i / 7) % 13 : rng() % 256));
+  inputs.push_back(mixed);
+  Bytes noise(70000);
+  for (auto& b : noise)
+    b = std::uint8_t(rng());
+  inputs.push_back(noise);
+  for (const Bytes& in : inputs) {
+    const Bytes z = abcm::io::detail::lzf_compress(in.data(), in.size());
+    CHECK(test_lzf_decode(z.data(), z.size()) == in);
+    Bytes back(in.size());
+    CHECK(abcm::io::detail::lzf_decompress(z.data(), z.size(), back.data(), back.size()).empty());
+    CHECK(back == in);
+    const Bytes lit = test_lzf_literals(in);
+    CHECK(
+        abcm::io::detail::lzf_decompress(lit.data(), lit.size(), back.data(), back.size()).empty());
+    CHECK(back == in);
+  }
+  CHECK(abcm::io::detail::lzf_compress(inputs[3].data(), inputs[3].size()).size() < 2000);
+  // Corrupt streams.
+  Bytes out(10);
+  const Bytes before_start = {0x20, 0x05};
+  CHECK_THAT(abcm::io::detail::lzf_decompress(before_start.data(), 2, out.data(), 10),
+             Catch::Contains("before the start"));
+  const Bytes short_literal = {5, 1, 2};
+  CHECK_THAT(abcm::io::detail::lzf_decompress(short_literal.data(), 3, out.data(), 10),
+             Catch::Contains("truncated literal"));
+  const Bytes too_long = {11, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  CHECK_THAT(abcm::io::detail::lzf_decompress(too_long.data(), too_long.size(), out.data(), 10),
+             Catch::Contains("longer than 10"));
+  const Bytes too_short = {1, 7, 7};
+  CHECK_THAT(abcm::io::detail::lzf_decompress(too_short.data(), 3, out.data(), 10),
+             Catch::Contains("has 2 bytes, expected 10"));
+  const Bytes cut_ref = {0, 1, 0xe0};
+  CHECK_THAT(abcm::io::detail::lzf_decompress(cut_ref.data(), 3, out.data(), 10),
+             Catch::Contains("truncated back reference"));
+}
+
+TEMPLATE_TEST_CASE("pcd: round trips in every encoding, colour field and precision", "[io][pcd]",
+                   float, double) {
+  using Cloud = abcm::io::PointCloud<TestType>;
+  using abcm::io::PcdEncoding;
+  for (const PcdEncoding enc :
+       {PcdEncoding::ascii, PcdEncoding::binary, PcdEncoding::binary_compressed})
+    for (int colour = 0; colour < 3; ++colour)
+      for (const bool dbl : {false, true}) {
+        INFO("encoding " << int(enc) << " colour " << colour << " double " << dbl);
+        Cloud c = random_cloud<TestType>(17, 5, colour > 0, 11u + std::uint32_t(colour));
+        if (!dbl)  // stored as float: make the reference exactly representable
+          c.xyz = c.xyz.template cast<float>().template cast<TestType>();
+        abcm::io::PcdWriteOptions opt;
+        opt.colour_field =
+            colour == 2 ? abcm::io::PcdColourField::rgba : abcm::io::PcdColourField::rgb;
+        opt.double_precision = dbl;
+        const std::string path = temp_path("cloud.pcd");
+        abcm::io::write_pcd(path, c, enc, opt);
+        const Cloud back = abcm::io::read_pcd<TestType>(path);
+        std::remove(path.c_str());
+        CHECK(back.width == 17);
+        CHECK(back.height == 5);
+        CHECK(back.is_organized());
+        CHECK(back.viewpoint == c.viewpoint);
+        CHECK(same_points(back, c));
+        CHECK(back.missing_count() == c.missing_count());
+        CHECK(back.missing_count() > 0);
+        REQUIRE(back.has_colour() == (colour > 0));
+        if (colour == 2) CHECK(back.rgba == c.rgba);
+        if (colour == 1) {
+          bool rgb_same = true;
+          for (std::size_t i = 0; i < c.rgba.size(); ++i)
+            rgb_same = rgb_same && back.rgba[i] == (i % 4 == 3 ? 255 : c.rgba[i]);
+          CHECK(rgb_same);
+        }
+      }
+  // An unorganized cloud and an empty one.
+  Cloud line = random_cloud<TestType>(9, 1, false, 3);
+  line.xyz = line.xyz.template cast<float>().template cast<TestType>();
+  const Bytes b = abcm::io::encode_pcd(line, PcdEncoding::binary_compressed);
+  const auto back = abcm::io::decode_pcd<TestType>(b.data(), b.size());
+  CHECK_FALSE(back.is_organized());
+  CHECK(same_points(back, line));
+  const Cloud empty(0, 1);
+  const Bytes e = abcm::io::encode_pcd(empty, PcdEncoding::binary_compressed);
+  CHECK(abcm::io::decode_pcd<TestType>(e.data(), e.size()).size() == 0);
+}
+
+TEST_CASE("pcd: the header follows PCL's layout", "[io][pcd]") {
+  abcm::io::PointCloudf c(2, 2, true);
+  c.xyz.setZero();
+  const Bytes b = abcm::io::encode_pcd(c, abcm::io::PcdEncoding::binary);
+  const std::string text(b.begin(), b.end());
+  CHECK_THAT(text, Catch::StartsWith("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+                                     "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                                     "WIDTH 2\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n"
+                                     "DATA binary\n"));
+  CHECK(b.size() == text.find("DATA binary\n") + 12 + 4 * 16);
+  const Bytes a = abcm::io::encode_pcd(c, abcm::io::PcdEncoding::ascii);
+  const std::string at(a.begin(), a.end());
+  CHECK(at.find("TYPE F F F U\n") != std::string::npos);        // rgb as an integer, like PCL
+  CHECK(at.find("\n0 0 0 4278190080\n") == std::string::npos);  // rgb carries no alpha
+  CHECK(at.find("\n0 0 0 0\n") != std::string::npos);
+  const abcm::io::PcdHeader h = abcm::io::decode_pcd_header(b.data(), b.size());
+  CHECK(h.fields.size() == 4);
+  CHECK(h.point_size() == 16);
+  CHECK(h.encoding == abcm::io::PcdEncoding::binary);
+}
+
+TEST_CASE("pcd: any field list, type and count is read", "[io][pcd]") {
+  // Fields: normal_x (F 4), x (I 2), _ padding (U 1 x 3), y (F 8), z (U 1), rgb (F 4),
+  // curvature (F 4 x 2).
+  const std::string head_fields =
+      "# written by the test\nVERSION .7\nFIELDS normal_x x _ y z rgb curvature\n"
+      "SIZE 4 2 1 8 1 4 4\nTYPE F I U F U F F\nCOUNT 1 1 3 1 1 1 2\nWIDTH 3\nHEIGHT 2\n"
+      "POINTS 6\n";
+  const int n = 6;
+  auto xv = [](int i) { return -3 + i; };
+  auto yv = [](int i) { return 0.25 * i - 1; };
+  auto zv = [](int i) { return 200 + i; };
+  auto cv = [](int i) { return std::uint32_t(0x00102030 + 0x010101 * i); };
+  // Field-major blocks (binary_compressed leaves out the "_" padding, as PCL does).
+  std::vector<Bytes> blocks(7);
+  Bytes records;
+  std::string ascii;
+  for (int i = 0; i < n; ++i) {
+    Bytes rec;
+    const float nx = 0.5f;
+    std::uint32_t nb;
+    std::memcpy(&nb, &nx, 4);
+    put_le(blocks[0], nb, 4);
+    put_le(rec, nb, 4);
+    put_le(blocks[1], std::uint16_t(std::int16_t(xv(i))), 2);
+    put_le(rec, std::uint16_t(std::int16_t(xv(i))), 2);
+    put_le(rec, 0xabcdef, 3);
+    const double y = yv(i);
+    std::uint64_t yb;
+    std::memcpy(&yb, &y, 8);
+    put_le(blocks[3], yb, 8);
+    put_le(rec, yb, 8);
+    put_le(blocks[4], std::uint64_t(zv(i)), 1);
+    put_le(rec, std::uint64_t(zv(i)), 1);
+    put_le(blocks[5], cv(i), 4);
+    put_le(rec, cv(i), 4);
+    put_le(blocks[6], 0, 8);
+    put_le(rec, 0, 8);
+    records.insert(records.end(), rec.begin(), rec.end());
+    ascii += "0.5 " + std::to_string(xv(i)) + " 7 8 9 " + std::to_string(yv(i)) + " " +
+             std::to_string(zv(i)) + " " + std::to_string(cv(i)) + " 0 0\n";
+  }
+  Bytes soa;
+  for (const Bytes& b : blocks)
+    soa.insert(soa.end(), b.begin(), b.end());
+
+  Bytes bin = text_bytes(head_fields + "DATA binary\n");
+  bin.insert(bin.end(), records.begin(), records.end());
+  Bytes comp = text_bytes(head_fields + "DATA binary_compressed\n");
+  const Bytes lit = test_lzf_literals(soa);
+  put_le(comp, lit.size(), 4);
+  put_le(comp, soa.size(), 4);
+  comp.insert(comp.end(), lit.begin(), lit.end());
+  const Bytes asc = text_bytes(head_fields + "DATA ascii\n" + ascii);
+
+  for (const Bytes* file : std::vector<const Bytes*>{&bin, &comp, &asc}) {
+    const abcm::io::PointCloudd c =
+        abcm::io::decode_pcd<double>(file->data(), file->size(), "f.pcd");
+    REQUIRE(c.width == 3);
+    REQUIRE(c.height == 2);
+    REQUIRE(c.has_colour());
+    for (int i = 0; i < n; ++i) {
+      CHECK(c.xyz(0, i) == xv(i));
+      CHECK(c.xyz(1, i) == yv(i));
+      CHECK(c.xyz(2, i) == zv(i));
+      CHECK(int(c.rgba[std::size_t(4 * i)]) == int((cv(i) >> 16) & 255));
+      CHECK(int(c.rgba[std::size_t(4 * i + 1)]) == int((cv(i) >> 8) & 255));
+      CHECK(int(c.rgba[std::size_t(4 * i + 2)]) == int(cv(i) & 255));
+      CHECK(int(c.rgba[std::size_t(4 * i + 3)]) == 255);
+    }
+  }
+  // Old-style ascii colour given as the float value of the packed bits; "nan" coordinates.
+  std::uint32_t bits = 0x00ff8000;
+  float as_float;
+  std::memcpy(&as_float, &bits, 4);
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.9g", double(as_float));
+  const std::string old =
+      "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 2\nHEIGHT 1\n"
+      "DATA ascii\n1 2 3 " +
+      std::string(buf) + "\nnan nan nan 0\n";
+  const abcm::io::PointCloudf o = decode_pcd(text_bytes(old));
+  CHECK(o.rgba[0] == 255);
+  CHECK(o.rgba[1] == 128);
+  CHECK(o.rgba[2] == 0);
+  CHECK(o.missing_count() == 1);
+  CHECK(o.xyz(2, 0) == 3.0f);
+}
+
+TEST_CASE("pcd: the real Kinect clouds", "[io][pcd][data]") {
+  const std::string dir = data_dir("kinect");
+  if (dir.empty()) return;
+  for (const char* name : {"table_scene_mug_stereo_textured.pcd", "grabber_frame_0.pcd"}) {
+    const std::string path = dir + "/" + name;
+    INFO(path);
+    const abcm::io::PcdHeader h = abcm::io::read_pcd_header(path);
+    CHECK(h.encoding == abcm::io::PcdEncoding::binary_compressed);
+    const abcm::io::PointCloudf c = abcm::io::read_pcd<float>(path);
+    REQUIRE(c.width == 640);
+    REQUIRE(c.height == 480);
+    REQUIRE(c.has_colour());
+
+    // Independent expectation: decompress the file with the test's own LZF decoder and
+    // count the points whose x, y or z is NaN in the field-major x, y, z blocks.
+    std::ifstream in(path, std::ios::binary);
+    const Bytes file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string marker = "DATA binary_compressed\n";
+    const auto it = std::search(file.begin(), file.end(), marker.begin(), marker.end());
+    REQUIRE(it != file.end());
+    const std::size_t at = std::size_t(it - file.begin()) + marker.size();
+    std::uint32_t csize, usize;
+    std::memcpy(&csize, &file[at], 4);
+    std::memcpy(&usize, &file[at + 4], 4);
+    const Bytes raw = test_lzf_decode(&file[at + 8], csize);
+    const std::size_t n = 640 * 480;
+    REQUIRE(raw.size() == usize);
+    REQUIRE(raw.size() == n * 16);
+    Index nan_points = 0;
+    bool same = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      float v[3];
+      bool nan = false;
+      for (int k = 0; k < 3; ++k) {
+        std::memcpy(&v[k], &raw[std::size_t(k) * n * 4 + i * 4], 4);
+        nan = nan || std::isnan(v[k]);
+        same = same &&
+               (v[k] == c.xyz(k, Index(i)) || (std::isnan(v[k]) && std::isnan(c.xyz(k, Index(i)))));
+      }
+      std::uint32_t col;
+      std::memcpy(&col, &raw[3 * n * 4 + i * 4], 4);
+      same = same && c.rgba[4 * i] == ((col >> 16) & 255) && c.rgba[4 * i + 2] == (col & 255) &&
+             c.rgba[4 * i + 3] == (col >> 24);
+      nan_points += nan ? 1 : 0;
+    }
+    CHECK(same);
+    CHECK(nan_points > 1000);          // a real Kinect frame has holes
+    CHECK(nan_points < Index(n / 2));  // ... but is mostly valid
+    CHECK(c.missing_count() == nan_points);
+
+    // Every encoding re-reads to the same cloud (NaN positions included).
+    for (const auto enc : {abcm::io::PcdEncoding::ascii, abcm::io::PcdEncoding::binary,
+                           abcm::io::PcdEncoding::binary_compressed}) {
+      abcm::io::PcdWriteOptions opt;
+      opt.colour_field = abcm::io::PcdColourField::rgba;
+      const Bytes b = abcm::io::encode_pcd(c, enc, opt);
+      const abcm::io::PointCloudf back = decode_pcd(b);
+      CHECK(same_points(back, c));
+      CHECK(back.rgba == c.rgba);
+      CHECK(back.missing_count() == nan_points);
+    }
+  }
+}
+
+TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
+  auto expect = [](const Bytes& b, const std::string& problem) {
+    INFO("expected problem: " << problem);
+    CHECK_THROWS_WITH(decode_pcd(b),
+                      Catch::StartsWith("abcm::io: mem.pcd: ") && Catch::Contains(problem));
+  };
+  auto expect_text = [&](const std::string& s, const std::string& problem) {
+    expect(text_bytes(s), problem);
+  };
+  const std::string fields = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const std::string dims = "WIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  expect_text("", "no DATA line");
+  expect_text("ply\nformat ascii 1.0\n", "unknown PCD header keyword 'ply'");
+  {
+    Bytes garbage(4000);
+    std::mt19937 rng(5);
+    for (auto& g : garbage)
+      g = std::uint8_t(rng());
+    CHECK_THROWS_AS(decode_pcd(garbage), IoError);
+    expect(abcm::io::encode_png(Image8(2, 2, 3)), "binary garbage in the header");
+  }
+  expect_text(fields + dims, "no DATA line");
+  expect_text("VERSION 0.9\n", "unsupported PCD version 0.9");
+  expect_text(fields + "FIELDS x\n" + dims + "DATA ascii\n", "duplicate FIELDS");
+  expect_text("VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n" + dims + "DATA ascii\n",
+              "different number");
+  expect_text("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\n" + dims + "DATA ascii\n",
+              "invalid SIZE '3' of field z");
+  expect_text("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F X\n" + dims + "DATA ascii\n",
+              "invalid TYPE 'X' of field z");
+  expect_text("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 2\nTYPE F F F\n" + dims + "DATA ascii\n",
+              "TYPE F with SIZE 2");
+  expect_text(
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 0\n" + dims + "DATA ascii\n",
+      "invalid COUNT '0'");
+  expect_text("VERSION 0.7\nFIELDS x y w\nSIZE 4 4 4\nTYPE F F F\n" + dims + "DATA ascii\n",
+              "no field 'z'");
+  expect_text(
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 2 1\n" + dims + "DATA ascii\n",
+      "'y' must have COUNT 1");
+  expect_text("VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\n" + dims + "DATA ascii\n",
+              "'rgb' must be F 4 or U 4");
+  expect_text("VERSION 0.7\nFIELDS x x z\nSIZE 4 4 4\nTYPE F F F\n" + dims + "DATA ascii\n",
+              "duplicate field x");
+  expect_text(fields + "HEIGHT 1\nPOINTS 2\nDATA ascii\n", "no WIDTH line");
+  expect_text(fields + "WIDTH -2\nHEIGHT 1\nDATA ascii\n", "invalid WIDTH value '-2'");
+  expect_text(fields + "WIDTH 2x\nHEIGHT 1\nDATA ascii\n", "invalid WIDTH value '2x'");
+  expect_text(fields + "WIDTH 99999999999\nHEIGHT 1\nDATA ascii\n", "invalid WIDTH");
+  expect_text(fields + "WIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n",
+              "POINTS 3 is not WIDTH * HEIGHT");
+  expect_text(fields + "WIDTH 2\nWIDTH 2\nHEIGHT 1\nDATA ascii\n", "duplicate WIDTH");
+  expect_text(fields + dims + "VIEWPOINT 0 0 0 1 0 0\nDATA ascii\n", "VIEWPOINT needs 7 values");
+  expect_text(fields + dims + "VIEWPOINT 0 0 0 1 0 0 q\nDATA ascii\n",
+              "invalid VIEWPOINT value 'q'");
+  expect_text(fields + dims + "DATA zip\n", "unknown DATA encoding 'zip'");
+  expect_text(fields + dims + "DATA ascii\n1 2 3\n", "ends after 1 of 2 points");
+  expect_text(fields + dims + "DATA ascii\n1 2 3\n4 5\n", "point 1 has 2 values, expected 3");
+  expect_text(fields + dims + "DATA ascii\n1 2 3\n4 5 six\n", "invalid number 'six' in field z");
+  expect_text(fields + dims + "DATA binary\n" + std::string(23, '\0'),
+              "binary data has 23 bytes, expected 24");
+
+  // Every truncation of binary and binary_compressed files is detected.
+  const abcm::io::PointCloudf cloud = random_cloud<float>(8, 6, true, 9);
+  for (const auto enc : {abcm::io::PcdEncoding::binary, abcm::io::PcdEncoding::binary_compressed}) {
+    const Bytes good = abcm::io::encode_pcd(cloud, enc);
+    REQUIRE_NOTHROW(decode_pcd(good));
+    for (std::size_t k = 0; k < good.size(); ++k) {
+      INFO("encoding " << int(enc) << " truncated to " << k << " bytes");
+      CHECK_THROWS_AS(decode_pcd(Bytes(good.begin(), good.begin() + long(k))), IoError);
+    }
+  }
+  // binary_compressed size words and corrupt LZF data.
+  const std::string head = fields + dims + "DATA binary_compressed\n";
+  Bytes payload(24, 0);
+  const Bytes lit = test_lzf_literals(payload);
+  {
+    Bytes b = text_bytes(head);
+    put_le(b, lit.size(), 4);
+    put_le(b, 20, 4);
+    b.insert(b.end(), lit.begin(), lit.end());
+    expect(b, "uncompressed size 20 is not points * point size = 24");
+  }
+  {
+    Bytes b = text_bytes(head);
+    put_le(b, lit.size() + 1, 4);
+    put_le(b, 24, 4);
+    b.insert(b.end(), lit.begin(), lit.end());
+    expect(b, "exceeds the");
+  }
+  {
+    Bytes b = text_bytes(head);
+    const Bytes bad = {0x40, 0x10, 0, 0};
+    put_le(b, bad.size(), 4);
+    put_le(b, 24, 4);
+    b.insert(b.end(), bad.begin(), bad.end());
+    expect(b, "corrupt LZF data: back reference before the start");
+  }
+  expect(text_bytes(head + "abc"), "no size words");
+  CHECK_THROWS_WITH(abcm::io::read_pcd<float>("/nonexistent/c.pcd"),
+                    Catch::Contains("cannot open"));
+  // Writer: inconsistent buffers.
+  abcm::io::PointCloudf broken(4, 4, true);
+  broken.rgba.resize(3);
+  CHECK_THROWS_WITH(abcm::io::encode_pcd(broken), Catch::Contains("expected 4 per point"));
+  broken = abcm::io::PointCloudf(4, 4);
+  broken.width = 5;
+  CHECK_THROWS_WITH(abcm::io::encode_pcd(broken), Catch::Contains("expected width * height = 20"));
 }
