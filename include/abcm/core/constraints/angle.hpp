@@ -111,7 +111,7 @@ struct AngleConstraint {
   /// trigonometry when \f$ \phi \le \pi/2 \f$ (always the case for \f$ k_s \le 1/2 \f$ and for
   /// the smooth chains of Sec. VIII-B); otherwise project_pbd() with evaluate().
   template <class X, class W>
-  ProjectionResult<Scalar> project(X& x, const W& w) const {
+  EIGEN_ALWAYS_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
     if (min_angle <= Scalar(0.5) * Scalar(EIGEN_PI)) {
       const auto p2 = x.col(particles[1]);
       if ((x.col(particles[0]) - p2).dot(x.col(particles[2]) - p2) <= Scalar(0)) return {};

@@ -34,6 +34,17 @@
 ///   template <class X, class W> abcm::ProjectionResult<Scalar> project(X& x, const W& w) const;
 /// @endcode
 ///
+/// and, on top of project(), a pairwise form the solver tries first for two
+/// consecutive rigid constraints of the type. It either projects both, with
+/// exactly the result of `project` on this constraint and then on `next`
+/// (both violated and moved; raising `max_violation` to their violations), and
+/// returns true, or touches nothing and returns false:
+///
+/// @code
+///   template <class X, class W>
+///   bool project_pair(const MyConstraint& next, X& x, const W& w, Scalar& max_violation) const;
+/// @endcode
+///
 /// Constraints read positions by global particle index, so one type serves
 /// boundary components, skeletons and the attachments between them. They never
 /// return NaN: degenerate geometry yields a finite value and a zero (or finite)
@@ -172,6 +183,15 @@ struct meets_constraint_requirements<
     : std::bool_constant<
           std::is_same_v<std::decay_t<decltype(std::declval<const C&>().kind())>, ConstraintKind>> {
 };
+
+template <class C, class X, class W, class = void>
+struct has_pair_projection : std::false_type {};
+template <class C, class X, class W>
+struct has_pair_projection<C, X, W,
+                           std::void_t<decltype(std::declval<const C&>().project_pair(
+                               std::declval<const C&>(), std::declval<X&>(),
+                               std::declval<const W&>(), std::declval<typename C::Scalar&>()))>>
+    : std::true_type {};
 
 template <class C, class X, class W, class = void>
 struct has_rigid_projection : std::false_type {};

@@ -6,6 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "constraint.hpp"
 
@@ -89,7 +94,7 @@ struct DistanceConstraint {
   /// \f$ \Delta p_{1,2} = \mp c_s \frac{w_{1,2}\, C_1}{w_1 + w_2} \frac{p_1 - p_2}{|p_1 - p_2|}
   /// \f$. One square root and one division; equal to project_pbd() with evaluate() up to rounding.
   template <class X, class W>
-  EIGEN_STRONG_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
+  EIGEN_ALWAYS_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
     using std::sqrt;
     const Index i = particles[0];
     const Index j = particles[1];
@@ -110,6 +115,66 @@ struct DistanceConstraint {
     x.col(j) -= (f * wj) * d;
     result.moved = true;
     return result;
+  }
+
+  /// @brief Projects this constraint and `next` at once when that gives exactly the
+  /// result of project() on each in turn (same operations, same bits).
+  ///
+  /// That is the case when the two share no particle (the two-colour order of
+  /// the ABCM builder makes it the rule), neither is degenerate, both are
+  /// violated and some particle of each can move. Their square roots and
+  /// divisions, which bound the throughput of a rigid chain, then run as one
+  /// 2-wide SSE2 operation (double precision on x86-64).
+  /// @param max_violation raised to the larger violation of the two when projected.
+  /// @return true when both were projected; false when nothing was touched (the
+  ///         solver then calls project() on each).
+  template <class X, class W>
+  EIGEN_ALWAYS_INLINE bool project_pair(const DistanceConstraint& next, X& x, const W& w,
+                                        Scalar& max_violation) const {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Scalar, double>) {
+      const Index i0 = particles[0], j0 = particles[1];
+      const Index i1 = next.particles[0], j1 = next.particles[1];
+      if (i1 == i0 || i1 == j0 || j1 == i0 || j1 == j0) return false;
+      const Vec3<Scalar> d0 = x.col(i0) - x.col(j0);
+      const Vec3<Scalar> d1 = x.col(i1) - x.col(j1);
+      const Scalar sq0 = d0.squaredNorm();
+      const Scalar sq1 = d1.squaredNorm();
+      const Scalar tiny = detail::tiny_squared_norm<Scalar>();
+      if (!(sq0 > tiny) || !(sq1 > tiny)) return false;
+      // Lane 0 = this, lane 1 = next; each lane performs project()'s operations.
+      const __m128d wi = _mm_set_pd(w[i1], w[i0]);
+      const __m128d wj = _mm_set_pd(w[j1], w[j0]);
+      const __m128d ws = _mm_add_pd(wi, wj);
+      const __m128d len = _mm_sqrt_pd(_mm_set_pd(sq1, sq0));
+      const __m128d clamped = _mm_min_pd(_mm_max_pd(len, _mm_set_pd(next.min_length, min_length)),
+                                         _mm_set_pd(next.max_length, max_length));
+      const __m128d c = _mm_sub_pd(len, clamped);
+      const __m128d ok =
+          _mm_and_pd(_mm_cmpneq_pd(c, _mm_setzero_pd()),
+                     _mm_cmpgt_pd(ws, _mm_set1_pd(detail::min_projection_denominator<Scalar>())));
+      if (_mm_movemask_pd(ok) != 3) return false;
+      const __m128d f =
+          _mm_div_pd(_mm_mul_pd(_mm_set_pd(-next.settings.strength, -settings.strength), c),
+                     _mm_mul_pd(ws, len));
+      const __m128d fi = _mm_mul_pd(f, wi);
+      const __m128d fj = _mm_mul_pd(f, wj);
+      x.col(i0) += _mm_cvtsd_f64(fi) * d0;
+      x.col(j0) -= _mm_cvtsd_f64(fj) * d0;
+      x.col(i1) += _mm_cvtsd_f64(_mm_unpackhi_pd(fi, fi)) * d1;
+      x.col(j1) -= _mm_cvtsd_f64(_mm_unpackhi_pd(fj, fj)) * d1;
+      const __m128d v = _mm_andnot_pd(_mm_set1_pd(-0.0), c);  // |c|
+      const __m128d vmax = _mm_max_sd(v, _mm_unpackhi_pd(v, v));
+      const Scalar larger = _mm_cvtsd_f64(vmax);
+      if (larger > max_violation) max_violation = larger;
+      return true;
+    }
+#endif
+    (void)next;
+    (void)x;
+    (void)w;
+    (void)max_violation;
+    return false;
   }
 
  private:

@@ -65,7 +65,7 @@ struct MinDistanceConstraint {
   /// \f$ N(N-3)/2 \f$ guards of a chain; otherwise equal to project_pbd() with evaluate() up
   /// to rounding.
   template <class X, class W>
-  EIGEN_STRONG_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
+  EIGEN_ALWAYS_INLINE ProjectionResult<Scalar> project(X& x, const W& w) const {
     using std::sqrt;
     const Index i = particles[0];
     const Index j = particles[1];

@@ -18,25 +18,28 @@ Scalar planarity_bound(Scalar arc_length, Scalar k_pl) {
   return r * r;
 }
 
-/// @brief Planarity constraint \f$ C_4 = \frac{1}{N}\sum_i (\hat n_p^T (p_i - m_p))^2 - d_{Pl} \le 0 \f$
-/// (Eq. 15) over the `count` consecutive particles from `first`, with \f$ n_p \f$ the
+/// @brief Planarity constraint \f$ C_4 = \frac{1}{N}\sum_i (\hat n_p^T (p_i - m_p))^2 - d_{Pl} \le
+/// 0 \f$ (Eq. 15) over the `count` consecutive particles from `first`, with \f$ n_p \f$ the
 /// shoelace normal (Eq. 14) and \f$ m_p \f$ the mean point.
 ///
 /// Gradient (Eq. 16-19 in the simplified form of DESIGN.md): with
 /// \f$ s_i = \hat n_p^T (p_i - m_p) \f$, \f$ v = \sum_i s_i (p_i - m_p) \f$,
 /// \f$ u = (I - \hat n_p \hat n_p^T) v / |n_p| \f$ and \f$ c_j = p_{j-1} - p_{j+1} \f$,
 /// \f$ \nabla_{p_j} C_4 = \frac{2}{N} (u \times c_j + s_j \hat n_p) \f$; O(N) for all points.
-/// A chain with zero shoelace normal (collinear, coincident, zero net area) has
-/// no plane orientation: C = -d_Pl (satisfied) and a zero gradient.
+/// A chain with zero shoelace normal (collinear, coincident, zero net area) or
+/// fewer than 3 points has no plane orientation: C = -d_Pl (satisfied) and a
+/// zero gradient, never NaN.
 template <class Scalar_>
 struct PlanarityConstraint {
+  /// Scalar type (float, double or an automatic-differentiation scalar).
   using Scalar = Scalar_;
+  /// A range of particles: the size is count.
   static constexpr int arity = Eigen::Dynamic;
 
-  Index first = 0;                      ///< store index of the chain's first point
-  Index count = 0;                      ///< number of points N (>= 3)
+  Index first = 0;                               ///< store index of the chain's first point
+  Index count = 0;                               ///< number of points N (>= 3)
   Scalar max_mean_squared_distance = Scalar(0);  ///< \f$ d_{Pl} \f$ (Eq. 20), m^2
-  ConstraintSettings<Scalar> settings;  ///< strength and compliance
+  ConstraintSettings<Scalar> settings;           ///< strength and compliance
 
   /// Inequality C4 <= 0.
   ConstraintKind kind() const { return ConstraintKind::LessEqual; }
@@ -48,6 +51,7 @@ struct PlanarityConstraint {
   /// \f$ C_4 \f$ at positions `x`.
   template <class X>
   Scalar value(const X& x) const {
+    if (count < 3) return -max_mean_squared_distance;  // no polygon, no plane
     const auto P = x.middleCols(first, count);
     const Vec3<Scalar> m = mean_point(P);
     const Vec3<Scalar> n = polygon_normal(P);
@@ -67,6 +71,10 @@ struct PlanarityConstraint {
   template <class X, class G>
   Scalar evaluate(const X& x, G& g) const {
     using std::sqrt;
+    if (count < 3) {
+      g.setZero();
+      return -max_mean_squared_distance;
+    }
     const auto P = x.middleCols(first, count);
     const Vec3<Scalar> m = mean_point(P);
     const Vec3<Scalar> n = polygon_normal(P);

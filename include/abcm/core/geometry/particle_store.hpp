@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <stdexcept>
 
 #include "../config.hpp"
@@ -20,10 +21,11 @@ namespace abcm {
 template <class Scalar_>
 class ParticleStore {
  public:
-  using Scalar = Scalar_;
-  using Positions = Points3<Scalar>;
-  using InverseMasses = VecX<Scalar>;
+  using Scalar = Scalar_;              ///< scalar type
+  using Positions = Points3<Scalar>;   ///< 3 x N positions
+  using InverseMasses = VecX<Scalar>;  ///< N inverse masses
 
+  /// An empty store.
   ParticleStore() = default;
 
   /// Number of particles.
@@ -41,13 +43,16 @@ class ParticleStore {
 
   /// @brief Appends particles and returns the index of the first new one.
   /// @param points 3 x K positions; every coordinate must be finite.
-  /// @param inverse_mass inverse mass given to every new particle (>= 0).
+  /// @param inverse_mass inverse mass given to every new particle (finite, >= 0).
   /// @throws std::invalid_argument on non-finite points or a negative inverse mass.
   template <class Derived>
   Index append(const Eigen::MatrixBase<Derived>& points, Scalar inverse_mass = Scalar(1)) {
-    if (points.rows() != 3) throw std::invalid_argument("abcm::ParticleStore::append: points must be 3 x K");
-    if (!points.allFinite()) throw std::invalid_argument("abcm::ParticleStore::append: non-finite point");
-    if (!(inverse_mass >= Scalar(0)))
+    if (points.rows() != 3)
+      throw std::invalid_argument("abcm::ParticleStore::append: points must be 3 x K");
+    if (!points.allFinite())
+      throw std::invalid_argument("abcm::ParticleStore::append: non-finite point");
+    using std::isfinite;
+    if (!(inverse_mass >= Scalar(0)) || !isfinite(inverse_mass))
       throw std::invalid_argument("abcm::ParticleStore::append: inverse mass must be >= 0");
     const Index first = size();
     const Index k = points.cols();
@@ -59,9 +64,19 @@ class ParticleStore {
   }
 
   /// Pins particle `i` (inverse mass 0); the solver leaves it where it is.
-  void pin(Index i) { inverse_masses_[i] = Scalar(0); }
-  /// Sets the inverse mass of particle `i`.
-  void set_inverse_mass(Index i, Scalar w) { inverse_masses_[i] = w; }
+  void pin(Index i) {
+    ABCM_ASSERT(i >= 0 && i < size(), "abcm::ParticleStore::pin: index out of range");
+    inverse_masses_[i] = Scalar(0);
+  }
+  /// @brief Sets the inverse mass of particle `i` (0 pins it).
+  /// @throws std::invalid_argument if `w` is negative or not finite.
+  void set_inverse_mass(Index i, Scalar w) {
+    ABCM_ASSERT(i >= 0 && i < size(), "abcm::ParticleStore::set_inverse_mass: index out of range");
+    using std::isfinite;
+    if (!(w >= Scalar(0)) || !isfinite(w))
+      throw std::invalid_argument("abcm::ParticleStore::set_inverse_mass: need a finite w >= 0");
+    inverse_masses_[i] = w;
+  }
 
  private:
   Positions positions_;

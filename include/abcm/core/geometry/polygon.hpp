@@ -38,7 +38,8 @@ ScalarOf<Derived> arc_length(const Eigen::MatrixBase<Derived>& P) {
   using S = ScalarOf<Derived>;
   const Index n = P.cols();
   S length(0);
-  for (Index i = 0; i < n; ++i) length += (P.col((i + 1) % n) - P.col(i)).norm();
+  for (Index i = 0; i < n; ++i)
+    length += (P.col((i + 1) % n) - P.col(i)).norm();
   return length;
 }
 
@@ -92,6 +93,7 @@ ScalarOf<Derived> relative_opening_size(const Eigen::MatrixBase<Derived>& P) {
 /// coincides with a neighbour has no angle; it gets pi (a straight vertex).
 template <class Derived>
 VecX<ScalarOf<Derived>> internal_angles(const Eigen::MatrixBase<Derived>& P) {
+  ABCM_ASSERT(P.rows() == 3, "internal_angles needs a 3 x N matrix");
   using S = ScalarOf<Derived>;
   const Index n = P.cols();
   VecX<S> angles(n);
@@ -149,20 +151,27 @@ Plane<ScalarOf<Derived>> best_fit_plane(const Eigen::MatrixBase<Derived>& P) {
 
 /// @brief Resamples a closed polyline to `count` points evenly spaced by arc length,
 /// the first output point at the first input vertex, order preserved.
-/// @throws std::invalid_argument if `count` < 1 or the polyline has zero length
-/// (all vertices coincide) while `count` > 1.
+/// @param P 3 x N vertices of the closed polyline (N >= 1).
+/// @param count number of output points (>= 1).
+/// @throws std::invalid_argument if P is not 3 x N with N >= 1, has a non-finite
+/// vertex, `count` < 1, or the polyline has zero length (all vertices coincide)
+/// while `count` > 1.
 template <class Derived>
 Points3<ScalarOf<Derived>> resample_closed(const Eigen::MatrixBase<Derived>& P, Index count) {
   using S = ScalarOf<Derived>;
   const Index n = P.cols();
-  if (count < 1 || n < 1) throw std::invalid_argument("abcm::resample_closed: empty input or count < 1");
+  if (P.rows() != 3) throw std::invalid_argument("abcm::resample_closed: need a 3 x N polyline");
+  if (count < 1 || n < 1)
+    throw std::invalid_argument("abcm::resample_closed: empty input or count < 1");
+  if (!P.allFinite()) throw std::invalid_argument("abcm::resample_closed: non-finite vertex");
   Points3<S> out(3, count);
   const S total = arc_length(P);
   if (count == 1) {
     out.col(0) = P.col(0);
     return out;
   }
-  if (!(total > S(0))) throw std::invalid_argument("abcm::resample_closed: polyline has zero length");
+  if (!(total > S(0)))
+    throw std::invalid_argument("abcm::resample_closed: polyline has zero length");
   const S step = total / S(count);
   Index seg = 0;
   S seg_start = S(0);  // arc length at the start of segment `seg`

@@ -22,16 +22,20 @@ struct BoundaryComponent {
 
   /// Global particle index of the k-th point, cyclic (k may be negative or >= N).
   Index particle(Index k) const {
+    ABCM_ASSERT(count > 0, "abcm::BoundaryComponent::particle: empty boundary component");
     const Index m = k % count;
     return first + (m < 0 ? m + count : m);
   }
 
-  /// The chain's points as a 3 x N block of the store's positions.
+  /// Number of points N.
+  Index size() const { return count; }
+
+  /// The chain's points as a 3 x N block of the store's positions (writable).
   template <class Scalar>
   auto points(ParticleStore<Scalar>& store) const {
     return store.positions().middleCols(first, count);
   }
-  /// The chain's points as a 3 x N block of the store's positions.
+  /// The chain's points as a read-only 3 x N block of the store's positions.
   template <class Scalar>
   auto points(const ParticleStore<Scalar>& store) const {
     return store.positions().middleCols(first, count);

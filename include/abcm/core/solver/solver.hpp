@@ -68,6 +68,9 @@ class Solver {
  public:
   /// Scalar type shared by all constraint types.
   using Scalar = typename std::tuple_element_t<0, std::tuple<Constraints...>>::Scalar;
+  static_assert((is_constraint_v<Constraints> && ...),
+                "abcm::Solver: a constraint type lacks a member of the requirements in "
+                "constraint.hpp (Scalar, arity, settings, kind(), size(), particle(k))");
   static_assert((std::is_same_v<Scalar, typename Constraints::Scalar> && ...),
                 "abcm::Solver: all constraint types must use the same Scalar");
   using Positions = Points3<Scalar>;
@@ -77,11 +80,17 @@ class Solver {
   template <class C>
   static constexpr bool holds = detail::is_one_of<C, Constraints...>();
 
-  /// Adds a constraint; its type must be one of `Constraints`.
+  /// @brief Adds a constraint; its type must be one of `Constraints`. Constraints of
+  /// one type are projected in the order they were added.
   template <class C>
   void add(const C& constraint) {
     static_assert(holds<C>, "abcm::Solver::add: this solver does not hold that constraint type");
     ABCM_ASSERT(constraint.size() >= 1, "a constraint needs at least one particle");
+    for (Index k = 0; k < constraint.size(); ++k) {
+      const Index p = constraint.particle(k);
+      ABCM_ASSERT(p >= 0, "abcm::Solver::add: negative particle index");
+      if (p + 1 > particles_needed_) particles_needed_ = p + 1;
+    }
     std::get<std::vector<C>>(constraints_).push_back(constraint);
   }
 
@@ -107,6 +116,7 @@ class Solver {
   /// Removes every constraint.
   void clear() {
     std::apply([](auto&... v) { (v.clear(), ...); }, constraints_);
+    particles_needed_ = 0;
   }
 
   /// Calls `f(constraint)` for every constraint, in projection order.
@@ -137,6 +147,8 @@ class Solver {
   SolverStatistics<Scalar> solve(Positions& x, const InverseMasses& w,
                                  const SolverSettings<Scalar>& settings = {}) {
     ABCM_ASSERT(w.size() == x.cols(), "abcm::Solver::solve: one inverse mass per particle");
+    ABCM_ASSERT(particles_needed_ <= x.cols(),
+                "abcm::Solver::solve: a constraint refers to a particle outside x");
     SolverStatistics<Scalar> stats;
     if (settings.measure) stats.max_violation_before = max_violation(x);
     reset_multipliers();
@@ -165,21 +177,26 @@ class Solver {
   /// @brief One Gauss-Seidel sweep over all constraints (no statistics passes, no
   /// XPBD multiplier reset): the inner loop of solve(), exposed for benchmarks
   /// and for callers that interleave their own steps.
+  ///
+  /// XPBD multipliers keep accumulating over successive iterate() calls until
+  /// solve() or reset_multipliers() clears them (call it at the start of each
+  /// time step when driving the sweeps yourself).
+  /// @param x 3 x M positions, modified in place.
+  /// @param w M inverse masses (0 = pinned).
+  /// @param time_step time step scaling the XPBD compliance; <= 0 is treated as 1.
   /// @return the largest violation met during the sweep.
   Scalar iterate(Positions& x, const InverseMasses& w, Scalar time_step = Scalar(1) / Scalar(30)) {
+    ABCM_ASSERT(w.size() == x.cols(), "abcm::Solver::iterate: one inverse mass per particle");
+    ABCM_ASSERT(particles_needed_ <= x.cols(),
+                "abcm::Solver::iterate: a constraint refers to a particle outside x");
+    const Scalar dt = time_step > Scalar(0) ? time_step : Scalar(1);
     Scalar sweep_max(0);
     std::size_t moved = 0;
-    sweep(x, w, Scalar(1) / (time_step * time_step), sweep_max, moved);
+    sweep(x, w, Scalar(1) / (dt * dt), sweep_max, moved);
     return sweep_max;
   }
 
- private:
-  template <class V, class F>
-  static void for_each_in(V& v, F& f) {
-    for (auto& c : v)
-      f(c);
-  }
-
+  /// Clears the XPBD Lagrange multipliers (solve() does this at its start).
   void reset_multipliers() {
     std::apply(
         [&](auto&... lambdas) {
@@ -187,6 +204,18 @@ class Solver {
           ((lambdas.assign(group_size(k++), Scalar(0))), ...);
         },
         multipliers_);
+  }
+
+  /// @brief Number of particles the constraints need: one more than the largest
+  /// particle index of any constraint added (0 when there is none). solve() and
+  /// iterate() check it against the positions they are given.
+  Index particles_needed() const { return particles_needed_; }
+
+ private:
+  template <class V, class F>
+  static void for_each_in(V& v, F& f) {
+    for (auto& c : v)
+      f(c);
   }
 
   std::size_t group_size(std::size_t k) const {
@@ -205,23 +234,41 @@ class Solver {
   void sweep_group(Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& sweep_max,
                    std::size_t& moved) {
     if constexpr (I < sizeof...(Constraints)) {
-      using C = std::tuple_element_t<I, std::tuple<Constraints...>>;
       auto& group = std::get<I>(constraints_);
       auto& lambdas = std::get<I>(multipliers_);
       if (lambdas.size() != group.size()) lambdas.assign(group.size(), Scalar(0));
-      const std::size_t n = group.size();
-      const C* cs = group.data();
-      Scalar* ls = lambdas.data();
-      // Locals, not the references: a store to x must not force them through memory.
-      Scalar local_max = sweep_max;
-      std::size_t local_moved = moved;
-      for (std::size_t k = 0; k < n; ++k) {
-        project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
-      }
-      sweep_max = local_max;
-      moved = local_moved;
+      if (!group.empty())
+        sweep_range(group.data(), lambdas.data(), group.size(), x, w, inv_dt2, sweep_max, moved);
       sweep_group<I + 1>(x, w, inv_dt2, sweep_max, moved);
     }
+  }
+
+  // The inner loop over one type's constraints, kept out of line so that the
+  // caller's context does not crowd the registers of the hot loop.
+  template <class C>
+  EIGEN_DONT_INLINE void sweep_range(const C* cs, Scalar* ls, std::size_t n, Positions& x,
+                                     const InverseMasses& w, Scalar inv_dt2, Scalar& sweep_max,
+                                     std::size_t& moved) {
+    // Locals, not the references: a store to x must not force them through memory.
+    Scalar local_max = sweep_max;
+    std::size_t local_moved = moved;
+    std::size_t k = 0;
+    if constexpr (detail::has_pair_projection<C, Positions, InverseMasses>::value) {
+      for (; k + 1 < n; k += 2) {
+        if (!(cs[k].settings.compliance > Scalar(0)) &&
+            !(cs[k + 1].settings.compliance > Scalar(0)) &&
+            cs[k].project_pair(cs[k + 1], x, w, local_max)) {
+          local_moved += 2;
+        } else {
+          project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
+          project<C>(cs[k + 1], x, w, inv_dt2, ls[k + 1], local_max, local_moved);
+        }
+      }
+    }
+    for (; k < n; ++k)
+      project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
+    sweep_max = local_max;
+    moved = local_moved;
   }
 
   template <class C>
@@ -276,6 +323,7 @@ class Solver {
   }
 
   std::tuple<std::vector<Constraints>...> constraints_;
+  Index particles_needed_ = 0;
   std::tuple<std::vector<std::conditional_t<true, Scalar, Constraints>>...> multipliers_;
   Positions scratch_;
 };
