@@ -5,6 +5,7 @@
 /// every constraint.
 #pragma once
 
+#include <Eigen/SVD>
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -79,6 +80,37 @@ struct ExtendSolver<Solver<Cs...>, Extra...> {
 };
 }  // namespace detail
 
+/// @brief A rigid motion \f$ x \mapsto R x + t \f$.
+template <class Scalar>
+struct RigidMotion {
+  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< R
+  Vec3<Scalar> translation = Vec3<Scalar>::Zero();                                 ///< t
+};
+
+/// @brief Least-squares rigid motion taking the points `from` onto `to` (same size, 3 x K,
+/// K >= 1): Kabsch's method, a proper rotation (det R = +1). Degenerate point sets (coincident
+/// or collinear) give one of the minimisers, never NaN for finite input.
+template <class DerivedA, class DerivedB>
+RigidMotion<ScalarOf<DerivedA>> best_rigid_motion(const Eigen::MatrixBase<DerivedA>& from,
+                                                  const Eigen::MatrixBase<DerivedB>& to) {
+  using S = ScalarOf<DerivedA>;
+  ABCM_ASSERT(from.rows() == 3 && to.rows() == 3 && from.cols() == to.cols() && from.cols() >= 1,
+              "best_rigid_motion needs two 3 x K matrices, K >= 1");
+  const Vec3<S> ca = mean_point(from), cb = mean_point(to);
+  const Eigen::Matrix<S, 3, 3> H = (from.colwise() - ca) * (to.colwise() - cb).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix<S, 3, 3>> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix<S, 3, 3> V = svd.matrixV();
+  RigidMotion<S> m;
+  m.rotation = V * svd.matrixU().transpose();
+  if (m.rotation.determinant() < S(0)) {
+    V.col(2) = -V.col(2);
+    m.rotation = V * svd.matrixU().transpose();
+  }
+  if (!m.rotation.allFinite()) m.rotation.setIdentity();
+  m.translation = cb - m.rotation * ca;
+  return m;
+}
+
 /// @brief The solver type of a Garment: every ABCM constraint kind of AbcmSolver (distance,
 /// angle, minimum distance, planarity, writhe when AbcmSolver holds it), which also serve
 /// the skeleton's stretching and bending, then C5 and C6.
@@ -117,6 +149,11 @@ struct GarmentParameters {
   AttachmentParameters<Scalar> attachment;   ///< C5 / C6 of every opening (Eq. 21, 24)
   Scalar boundary_inverse_mass = Scalar(1);  ///< inverse mass of boundary points (>= 0)
   Scalar skeleton_inverse_mass = Scalar(1);  ///< inverse mass of skeleton points (>= 0)
+  /// Before each Garment::solve(), move the (unpinned) skeleton points by the best rigid
+  /// motion of all boundary points since the previous solve (follow_openings()), so that a
+  /// rigid motion of the openings moves the skeleton rigidly; the constraints then only
+  /// correct deformations. false: the skeleton follows by constraint projection alone (Sec. V).
+  bool predict_skeleton = true;
 };
 
 /// An opening of a built Garment: its name and its boundary component (a view).
@@ -249,8 +286,44 @@ class Garment {
   Vec3<Scalar> center() const { return store_.positions().col(skeleton_.center); }
 
   /// @brief One solver call over every constraint of the model (ABCMs, skeleton, attachments).
+  ///
+  /// With GarmentParameters::predict_skeleton (the default) the skeleton first follows the
+  /// openings rigidly (follow_openings()); the state after solving is the reference of the
+  /// next prediction.
   SolverStatistics<Scalar> solve(const SolverSettings<Scalar>& settings = {}) {
-    return solver_.solve(store_, settings);
+    if (params_.predict_skeleton) follow_openings();
+    const SolverStatistics<Scalar> stats = solver_.solve(store_, settings);
+    reference_ = store_.positions();
+    return stats;
+  }
+
+  /// @brief Moves every unpinned skeleton point by the best rigid motion (best_rigid_motion())
+  /// of all boundary points from the reference state (the state after the previous solve(),
+  /// follow_openings(), rebuild_constraints() or construction) to the current one, and makes
+  /// the current state the reference. Does nothing if the store changed size since then.
+  void follow_openings() {
+    auto& x = store_.positions();
+    if (reference_.cols() != x.cols()) return;
+    Index nb = 0;
+    for (const auto& o : openings_)
+      nb += o.component.count;
+    Points3<Scalar> from(3, nb), to(3, nb);
+    Index k = 0;
+    for (const auto& o : openings_)
+      for (Index i = 0; i < o.component.count; ++i, ++k) {
+        from.col(k) = reference_.col(o.component.first + i);
+        to.col(k) = x.col(o.component.first + i);
+      }
+    const RigidMotion<Scalar> m = best_rigid_motion(from, to);
+    const auto& w = store_.inverse_masses();
+    auto move = [&](Index p) {
+      if (w[p] > Scalar(0)) x.col(p) = m.rotation * x.col(p) + m.translation;
+    };
+    move(skeleton_.center);
+    for (const auto& br : skeleton_.branches)
+      for (Index i = 0; i < br.count; ++i)
+        move(br.first + i);
+    reference_ = x;  // calling it again before the next solve moves nothing
   }
   /// Largest violation of any constraint in the current state (0 = plausible).
   Scalar max_violation() const { return solver_.max_violation(store_.positions()); }
@@ -266,6 +339,7 @@ class Garment {
       add_attachment_constraints(s, store_, opening(a.opening).component, skeleton_, a.branch,
                                  params_.attachment);
     solver_ = std::move(s);
+    reference_ = store_.positions();
   }
   /// Replaces the parameters and rebuilds the constraints from the current positions.
   /// @throws std::invalid_argument for parameters out of range (the model is then unchanged).
@@ -303,6 +377,7 @@ class Garment {
   Skeleton skeleton_;
   std::vector<Attachment> attachments_;
   Solver solver_;
+  Points3<Scalar> reference_;  // positions after the last solve (for follow_openings())
 };
 
 /// Double-precision garment.
