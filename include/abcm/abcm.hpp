@@ -6,6 +6,7 @@
 #include "core/config.hpp"
 #include "core/geometry/particle_store.hpp"
 #include "core/geometry/polygon.hpp"
+#include "core/geometry/writhe.hpp"
 #include "core/constraints/constraint.hpp"
 #include "core/constraints/distance.hpp"
 #include "core/constraints/angle.hpp"

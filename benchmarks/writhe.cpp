@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Writhe benchmarks (issue 3): exact value, value + gradient, and the CWF route,
+// on a (2,3) torus knot with N points. items_per_second counts segment pairs.
+#include <benchmark/benchmark.h>
+
+#include <abcm/abcm.hpp>
+#include <cmath>
+
+namespace {
+
+abcm::Points3<double> torus_knot(int n) {
+  abcm::Points3<double> P(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double t = 2.0 * EIGEN_PI * k / n;
+    const double r = 2.0 + 0.8 * std::cos(3.0 * t);
+    P.col(k) << r * std::cos(2.0 * t), r * std::sin(2.0 * t), 0.8 * std::sin(3.0 * t);
+  }
+  return P;
+}
+
+void set_pairs(benchmark::State& state, int n) {
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n * (n - 3) / 2);
+}
+
+void BM_Writhe(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto P = torus_knot(n);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(abcm::writhe(P));
+  set_pairs(state, n);
+}
+BENCHMARK(BM_Writhe)->RangeMultiplier(2)->Range(16, 1024);
+
+void BM_WritheGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto P = torus_knot(n);
+  abcm::Points3<double> G(3, n);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(abcm::writhe_and_gradient(P, G));
+    benchmark::ClobberMemory();
+  }
+  set_pairs(state, n);
+}
+BENCHMARK(BM_WritheGradient)->RangeMultiplier(2)->Range(16, 1024);
+
+void BM_WritheFloat(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const abcm::Points3<float> P = torus_knot(n).cast<float>();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(abcm::writhe(P));
+  set_pairs(state, n);
+}
+BENCHMARK(BM_WritheFloat)->Arg(32)->Arg(256);
+
+void BM_WritheWithStatus(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto P = torus_knot(n);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(abcm::writhe_with_status(P).value);
+  set_pairs(state, n);
+}
+BENCHMARK(BM_WritheWithStatus)->Arg(32)->Arg(256);
+
+void BM_WritheCwf(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto P = torus_knot(n);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(abcm::writhe_cwf(P).writhe);
+  set_pairs(state, n);
+}
+BENCHMARK(BM_WritheCwf)->Arg(32)->Arg(256);
+
+}  // namespace
