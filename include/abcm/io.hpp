@@ -11,3 +11,4 @@
 #include "io/png.hpp"
 #include "io/point_cloud.hpp"
 #include "io/pcd.hpp"
+#include "io/ply.hpp"

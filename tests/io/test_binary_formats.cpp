@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <abcm/io/pcd.hpp>
+#include <abcm/io/ply.hpp>
 #include <abcm/io/png.hpp>
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -941,4 +942,247 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
   broken = abcm::io::PointCloudf(4, 4);
   broken.width = 5;
   CHECK_THROWS_WITH(abcm::io::encode_pcd(broken), Catch::Contains("expected width * height = 20"));
+}
+
+// ===========================================================================
+// PLY
+// ===========================================================================
+namespace {
+
+void put_be(Bytes& b, std::uint64_t v, int size) {
+  for (int i = size - 1; i >= 0; --i)
+    b.push_back(std::uint8_t(v >> (8 * i)));
+}
+
+template <class Scalar>
+abcm::io::Mesh<Scalar> test_mesh(bool colour, bool normals) {
+  abcm::io::Mesh<Scalar> m;
+  m.vertices.resize(3, 5);
+  m.vertices << Scalar(0), Scalar(1), Scalar(1), Scalar(0), Scalar(0.5),  //
+      Scalar(0), Scalar(0), Scalar(1), Scalar(1), Scalar(0.5),            //
+      Scalar(0.1), Scalar(-0.2), Scalar(0.3), Scalar(1e-7), Scalar(12345.678);
+  if (colour) {
+    for (int i = 0; i < 20; ++i)
+      m.rgba.push_back(std::uint8_t(i * 13));
+  }
+  if (normals) {
+    m.normals.resize(3, 5);
+    m.normals.setZero();
+    m.normals.row(2).setConstant(Scalar(1));
+    m.normals(0, 4) = Scalar(0.6);
+    m.normals(2, 4) = Scalar(0.8);
+  }
+  m.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  return m;
+}
+
+abcm::io::Meshd decode_plyd(const Bytes& b) {
+  return abcm::io::decode_ply<double>(b.data(), b.size(), "mem.ply");
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("ply: meshes and point sets round trip (ascii, binary)", "[io][ply]", float,
+                   double) {
+  using abcm::io::PlyFormat;
+  for (const PlyFormat fmt : {PlyFormat::ascii, PlyFormat::binary_little_endian})
+    for (const bool dbl : {false, true})
+      for (int variant = 0; variant < 4; ++variant) {
+        INFO("format " << int(fmt) << " double " << dbl << " variant " << variant);
+        abcm::io::Mesh<TestType> m = test_mesh<TestType>(variant & 1, variant & 2);
+        if (!dbl) {
+          m.vertices = m.vertices.template cast<float>().template cast<TestType>();
+          m.normals = m.normals.template cast<float>().template cast<TestType>();
+        }
+        if (variant == 3) m.triangles.clear();  // a point set
+        abcm::io::PlyWriteOptions opt;
+        opt.format = fmt;
+        opt.double_precision = dbl;
+        const std::string path = temp_path("mesh.ply");
+        abcm::io::write_ply(path, m, opt);
+        const abcm::io::Mesh<TestType> back = abcm::io::read_ply<TestType>(path);
+        std::remove(path.c_str());
+        CHECK(back.vertices == m.vertices);
+        CHECK(back.rgba == m.rgba);
+        CHECK(back.normals.cols() == m.normals.cols());
+        if (m.normals.cols() > 0) CHECK(back.normals == m.normals);
+        CHECK(back.triangles == m.triangles);
+      }
+  // Points of an organized cloud: the missing ones are left out.
+  abcm::io::PointCloud<TestType> cloud(3, 2, true);
+  cloud.xyz.col(1) << TestType(1), TestType(2), TestType(3);
+  cloud.xyz.col(4) << TestType(4), TestType(5), TestType(6);
+  cloud.rgba[4] = 200;
+  const std::string path = temp_path("points.ply");
+  abcm::io::write_ply(path, cloud);
+  const abcm::io::Mesh<TestType> pts = abcm::io::read_ply<TestType>(path);
+  std::remove(path.c_str());
+  REQUIRE(pts.vertex_count() == 2);
+  CHECK(pts.vertices(2, 1) == TestType(6));
+  CHECK(int(pts.rgba[0]) == 200);
+  CHECK(pts.triangles.empty());
+}
+
+TEST_CASE("ply: big-endian files, odd types, polygons and extra elements", "[io][ply]") {
+  // vertex: short x, double y, float z, float confidence, float red/green/blue in [0, 1];
+  // an extra element "edge" and a face list "uint count, ushort index" with a quad.
+  const std::string head =
+      "ply\r\nformat binary_big_endian 1.0\r\ncomment made by the test\r\nobj_info nothing\r\n"
+      "element vertex 4\r\nproperty short x\r\nproperty double y\r\nproperty float z\r\n"
+      "property float confidence\r\nproperty float red\r\nproperty float green\r\n"
+      "property float blue\r\nelement edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\n"
+      "element face 2\r\nproperty uchar flags\r\nproperty list uint ushort vertex_indices\r\n"
+      "end_header\r\n";
+  Bytes b(head.begin(), head.end());
+  auto put_float = [&](float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, 4);
+    put_be(b, u, 4);
+  };
+  for (int i = 0; i < 4; ++i) {
+    put_be(b, std::uint16_t(std::int16_t(-2 + i)), 2);
+    const double y = 0.5 * i;
+    std::uint64_t u;
+    std::memcpy(&u, &y, 8);
+    put_be(b, u, 8);
+    put_float(float(i) * 0.25f);
+    put_float(0.9f);
+    put_float(1.0f);
+    put_float(0.5f);
+    put_float(0.0f);
+  }
+  put_be(b, 0, 4);
+  put_be(b, 1, 4);
+  b.push_back(7);
+  put_be(b, 4, 4);
+  for (const int v : {0, 1, 2, 3})
+    put_be(b, std::uint64_t(v), 2);
+  b.push_back(8);
+  put_be(b, 3, 4);
+  for (const int v : {3, 2, 1})
+    put_be(b, std::uint64_t(v), 2);
+
+  const abcm::io::Meshd m = decode_plyd(b);
+  REQUIRE(m.vertex_count() == 4);
+  CHECK(m.vertices(0, 0) == -2);
+  CHECK(m.vertices(1, 3) == 1.5);
+  CHECK(m.vertices(2, 2) == 0.5);
+  CHECK(int(m.rgba[0]) == 255);
+  CHECK(int(m.rgba[1]) == 128);
+  CHECK(int(m.rgba[2]) == 0);
+  CHECK(int(m.rgba[3]) == 255);
+  REQUIRE(m.triangles.size() == 3);  // the quad as a fan of two, then one triangle
+  CHECK(m.triangles[0] == std::array<Index, 3>{0, 1, 2});
+  CHECK(m.triangles[1] == std::array<Index, 3>{0, 2, 3});
+  CHECK(m.triangles[2] == std::array<Index, 3>{3, 2, 1});
+
+  // The same content as ascii with integer colour and alpha.
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "property uchar alpha\nelement face 1\nproperty list uchar int vertex_index\nend_header\n"
+      "0 0 0 1 2 3 4\n1 0 0 5 6 7 8\n+0 1 -0.5e1 9 10 11 12\n3 0 1 2\n";
+  const abcm::io::Meshd a = decode_plyd(text_bytes(ascii));
+  CHECK(a.vertices(2, 2) == -5.0);
+  CHECK(a.rgba == std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12});
+  CHECK(a.triangles.size() == 1);
+}
+
+TEST_CASE("ply: malformed files are rejected with a clear error", "[io][ply]") {
+  auto expect_text = [](const std::string& s, const std::string& problem) {
+    INFO("expected problem: " << problem);
+    CHECK_THROWS_WITH(decode_plyd(text_bytes(s)),
+                      Catch::StartsWith("abcm::io: mem.ply: ") && Catch::Contains(problem));
+  };
+  const std::string v3 = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string f1 = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string ok = "ply\nformat ascii 1.0\n" + v3 + f1 + "end_header\n";
+  REQUIRE_NOTHROW(decode_plyd(text_bytes(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")));
+  expect_text("", "missing 'ply' magic");
+  expect_text("PLY\nformat ascii 1.0\n", "missing 'ply' magic");
+  expect_text("# .PCD v0.7\nVERSION 0.7\n", "missing 'ply' magic");
+  expect_text("ply\nformat ascii 1.0\n" + v3, "no end_header");
+  expect_text("ply\n" + v3 + "end_header\n", "no format line");
+  expect_text("ply\nformat ascii 2.0\n" + v3 + "end_header\n", "expected 'format <encoding> 1.0'");
+  expect_text("ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown PLY format");
+  expect_text("ply\nformat ascii 1.0\nelement vertex -1\nend_header\n",
+              "invalid element count '-1'");
+  expect_text("ply\nformat ascii 1.0\nelement vertex three\nend_header\n", "invalid element count");
+  expect_text("ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+              "property before any element");
+  expect_text("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
+              "unknown property type 'float128'");
+  expect_text("ply\nformat ascii 1.0\nelement vertex 1\nproperty list float int x\nend_header\n",
+              "invalid list count type 'float'");
+  expect_text("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\n",
+              "duplicate property x");
+  expect_text(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "end_header\n0 0\n",
+      "no property z");
+  expect_text("ply\nformat ascii 1.0\n" + v3 +
+                  "property uchar red\nend_header\n0 0 0 1\n0 0 0 1\n0 0 0 1\n",
+              "needs all of red, green and blue");
+  expect_text("ply\nformat ascii 1.0\n" + v3 +
+                  "element face 1\nproperty int flags\nend_header\n"
+                  "0 0 0\n1 0 0\n0 1 0\n5\n",
+              "no vertex_indices list");
+  expect_text("ply\nformat ascii 1.0\n" + f1 + v3 + "end_header\n3 0 1 2\n0 0 0\n1 0 0\n0 1 0\n",
+              "face element before the vertex element");
+  expect_text("ply\nformat ascii 1.0\nwhatever\nend_header\n",
+              "unknown PLY header keyword 'whatever'");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "vertex index 3 out of range (3 vertices)");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "vertex index -1 out of range");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "has 2 vertices, at least 3 needed");
+  expect_text(ok + "0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0\n", "ends while reading z");
+  expect_text(ok + "0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", "invalid number 'x' in y");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n", "non-integer value");
+  expect_text(
+      "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 0 0\n",
+      "PLY data truncated: element vertex");
+  expect_text("ply\nformat ascii 1.0\nelement edge 0\nproperty int a\nend_header\n",
+              "no vertex element");
+
+  // Every truncation of a binary mesh is detected.
+  const abcm::io::Meshd mesh = test_mesh<double>(true, true);
+  const Bytes good = abcm::io::encode_ply(mesh);
+  REQUIRE_NOTHROW(decode_plyd(good));
+  for (std::size_t k = 0; k < good.size(); ++k) {
+    INFO("truncated to " << k << " bytes");
+    CHECK_THROWS_AS(decode_plyd(Bytes(good.begin(), good.begin() + long(k))), IoError);
+  }
+  {
+    Bytes bad = good;
+    // The last index of the last face (little-endian int32) becomes 99.
+    std::fill(bad.end() - 4, bad.end(), std::uint8_t(0));
+    bad[bad.size() - 4] = 99;
+    CHECK_THROWS_WITH(decode_plyd(bad), Catch::Contains("vertex index 99 out of range"));
+  }
+  {
+    Bytes garbage(3000);
+    std::mt19937 rng(3);
+    for (auto& g : garbage)
+      g = std::uint8_t(rng());
+    CHECK_THROWS_AS(decode_plyd(garbage), IoError);
+    const std::string head = "ply\nformat binary_little_endian 1.0\n" + v3 + f1 + "end_header\n";
+    Bytes b = text_bytes(head);
+    b.insert(b.end(), garbage.begin(), garbage.end());
+    CHECK_THROWS_AS(decode_plyd(b), IoError);  // garbage indices or list lengths
+  }
+  // Writer checks.
+  abcm::io::Meshd broken = mesh;
+  broken.triangles.push_back({0, 1, 5});
+  CHECK_THROWS_WITH(abcm::io::encode_ply(broken), Catch::Contains("triangle 4 has vertex index 5"));
+  broken = mesh;
+  broken.vertices(0, 0) = std::nan("");
+  CHECK_THROWS_WITH(abcm::io::encode_ply(broken), Catch::Contains("non-finite"));
+  broken = mesh;
+  broken.rgba.pop_back();
+  CHECK_THROWS_AS(abcm::io::encode_ply(broken), IoError);
+  abcm::io::PlyWriteOptions be;
+  be.format = abcm::io::PlyFormat::binary_big_endian;
+  CHECK_THROWS_WITH(abcm::io::encode_ply(mesh, be), Catch::Contains("not supported"));
+  CHECK_THROWS_WITH(abcm::io::read_ply<float>("/nonexistent/m.ply"),
+                    Catch::Contains("cannot open"));
 }
