@@ -9,6 +9,7 @@
 #include "../constraints/distance.hpp"
 #include "../constraints/min_distance.hpp"
 #include "../constraints/planarity.hpp"
+#include "../constraints/writhe.hpp"
 #include "../solver/solver.hpp"
 #include "boundary_component.hpp"
 
@@ -60,8 +61,9 @@ struct AbcmParameters {
 
 /// @brief The solver type holding every local ABCM constraint kind.
 template <class Scalar>
-using AbcmSolver = Solver<PlanarityConstraint<Scalar>, AngleConstraint<Scalar>,
-                          MinDistanceConstraint<Scalar>, DistanceConstraint<Scalar>>;
+using AbcmSolver =
+    Solver<PlanarityConstraint<Scalar>, WritheConstraint<Scalar>, AngleConstraint<Scalar>,
+           MinDistanceConstraint<Scalar>, DistanceConstraint<Scalar>>;
 
 /// @brief Adds the constraint set of Sec. IV for boundary component `bc` to `solver`,
 /// with rest lengths and arc length taken from the current positions in `store`.
@@ -70,7 +72,8 @@ using AbcmSolver = Solver<PlanarityConstraint<Scalar>, AngleConstraint<Scalar>,
 /// order (even segments, then odd ones) and angle constraints (C2, Eq. 5) at
 /// every vertex in three-colour order, so that consecutive projections touch
 /// different points; minimum distances
-/// between all non-adjacent pairs; one planarity constraint (C4, Eq. 15). A kind
+/// between all non-adjacent pairs; one planarity constraint (C4, Eq. 15); one
+/// writhe constraint (C3, Eq. 13, |Wr| <= max_writhe). A kind
 /// the solver does not hold is skipped.
 /// @throws std::invalid_argument for parameters out of range.
 template <class SolverT, class Scalar>
@@ -80,7 +83,8 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
     throw std::invalid_argument("abcm::add_abcm_constraints: boundary component outside the store");
   if (!(params.smoothness >= Scalar(0) && params.smoothness <= Scalar(1)) ||
       !(params.planarity >= Scalar(0) && params.planarity <= Scalar(1)) ||
-      !(params.stretch_tolerance >= Scalar(0)) || !(params.min_distance_factor >= Scalar(0)))
+      !(params.stretch_tolerance >= Scalar(0)) || !(params.min_distance_factor >= Scalar(0)) ||
+      !(params.max_writhe >= Scalar(0)))
     throw std::invalid_argument("abcm::add_abcm_constraints: k_s, k_Pl in [0,1], tolerances >= 0");
   const auto& x = store.positions();
   const Index n = bc.count;
@@ -92,6 +96,11 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
     if (params.use_planarity) {
       solver.add(PlanarityConstraint<Scalar>{bc.first, n, planarity_bound(length, params.planarity),
                                              params.planarity_settings});
+    }
+  }
+  if constexpr (SolverT::template holds<WritheConstraint<Scalar>>) {
+    if (params.use_writhe && n >= 4) {
+      solver.add(WritheConstraint<Scalar>{bc.first, n, params.max_writhe, params.writhe_settings});
     }
   }
   if constexpr (SolverT::template holds<AngleConstraint<Scalar>>) {
