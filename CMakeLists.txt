@@ -45,6 +45,11 @@ foreach(layer IN LISTS ABCM_LAYERS)
 endforeach()
 target_link_libraries(abcm_io INTERFACE abcm ZLIB::ZLIB)
 target_link_libraries(abcm_sim INTERFACE abcm abcm_io)
+# Shipped garment templates (share/abcm/templates): the source tree in a build tree, the
+# installed copy after install; the environment variable ABCM_TEMPLATE_DIR overrides both.
+target_compile_definitions(abcm_sim INTERFACE
+  $<BUILD_INTERFACE:ABCM_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/share/abcm/templates">
+  $<INSTALL_INTERFACE:ABCM_TEMPLATE_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/abcm/templates">)
 target_link_libraries(abcm_perception INTERFACE abcm)
 target_link_libraries(abcm_init INTERFACE abcm)
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
