@@ -338,3 +338,34 @@ TEST_CASE("dressing paths run from b_0 through the central point to each target"
   CHECK((cp[0].points.rightCols<1>() - cap.center()).norm() < 1e-12);
   CHECK(cp[0].start_tangent.dot(cap.opening_normal(0)) > 0.999);
 }
+
+TEST_CASE("skeleton prediction: Kabsch fit, pinned points, idempotence", "[skeleton][garment]") {
+  const Points3<double> A = abcm::test::perturbed<double>(abcm::test::circle<double>(12), 0.03, 3);
+  const Eigen::Matrix3d R = abcm::test::random_rotation<double>(9);
+  const Vec3<double> t(0.1, 0.2, -0.3);
+  const auto m = abcm::best_rigid_motion(A, Points3<double>((R * A).colwise() + t));
+  CHECK((m.rotation - R).norm() < 1e-12);
+  CHECK((m.translation - t).norm() < 1e-12);
+  CHECK(m.rotation.determinant() == Approx(1.0));
+  // Coincident points: a finite proper rotation.
+  const auto d = abcm::best_rigid_motion(Points3<double>::Zero(3, 4), Points3<double>::Ones(3, 4));
+  CHECK(d.rotation.allFinite());
+  CHECK((d.translation - Vec3<double>::Ones()).norm() < 1e-12);
+
+  auto g = abcm::make_garment<double>(GarmentCategory::Pants);
+  const Index pinned = g.skeleton().center;
+  g.store().pin(pinned);
+  const Points3<double> before = g.store().positions();
+  for (const auto& o : g.openings())
+    for (Index k = 0; k < o.component.count; ++k) {
+      auto p = g.store().positions().col(o.component.particle(k));
+      p = R * p + t;
+    }
+  g.follow_openings();
+  const Points3<double> once = g.store().positions();
+  const Index end = g.skeleton().end_point(1);
+  CHECK((once.col(end) - (R * before.col(end) + t)).norm() < 1e-12);
+  CHECK((once.col(pinned) - before.col(pinned)).norm() == 0.0);  // pinned: not moved
+  g.follow_openings();
+  CHECK((g.store().positions() - once).cwiseAbs().maxCoeff() < 1e-15);
+}

@@ -87,9 +87,26 @@ struct RigidMotion {
   Vec3<Scalar> translation = Vec3<Scalar>::Zero();                                 ///< t
 };
 
+namespace detail {
+/// The proper rotation R maximising \f$ \mathrm{tr}(R H) \f$ for the cross-covariance
+/// \f$ H = \sum_i (a_i - \bar a)(b_i - \bar b)^T \f$ (Kabsch); identity if not finite.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> kabsch_rotation(const Eigen::Matrix<Scalar, 3, 3>& H) {
+  Eigen::JacobiSVD<Eigen::Matrix<Scalar, 3, 3>> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix<Scalar, 3, 3> V = svd.matrixV();
+  Eigen::Matrix<Scalar, 3, 3> R = V * svd.matrixU().transpose();
+  if (R.determinant() < Scalar(0)) {
+    V.col(2) = -V.col(2);
+    R = V * svd.matrixU().transpose();
+  }
+  if (!R.allFinite()) R.setIdentity();
+  return R;
+}
+}  // namespace detail
+
 /// @brief Least-squares rigid motion taking the points `from` onto `to` (same size, 3 x K,
 /// K >= 1): Kabsch's method, a proper rotation (det R = +1). Degenerate point sets (coincident
-/// or collinear) give one of the minimisers, never NaN for finite input.
+/// or collinear) give one of the minimisers, never NaN for finite input. No heap allocation.
 template <class DerivedA, class DerivedB>
 RigidMotion<ScalarOf<DerivedA>> best_rigid_motion(const Eigen::MatrixBase<DerivedA>& from,
                                                   const Eigen::MatrixBase<DerivedB>& to) {
@@ -97,16 +114,11 @@ RigidMotion<ScalarOf<DerivedA>> best_rigid_motion(const Eigen::MatrixBase<Derive
   ABCM_ASSERT(from.rows() == 3 && to.rows() == 3 && from.cols() == to.cols() && from.cols() >= 1,
               "best_rigid_motion needs two 3 x K matrices, K >= 1");
   const Vec3<S> ca = mean_point(from), cb = mean_point(to);
-  const Eigen::Matrix<S, 3, 3> H = (from.colwise() - ca) * (to.colwise() - cb).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix<S, 3, 3>> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix<S, 3, 3> V = svd.matrixV();
+  Eigen::Matrix<S, 3, 3> H = Eigen::Matrix<S, 3, 3>::Zero();
+  for (Index i = 0; i < from.cols(); ++i)
+    H.noalias() += (from.col(i) - ca) * (to.col(i) - cb).transpose();
   RigidMotion<S> m;
-  m.rotation = V * svd.matrixU().transpose();
-  if (m.rotation.determinant() < S(0)) {
-    V.col(2) = -V.col(2);
-    m.rotation = V * svd.matrixU().transpose();
-  }
-  if (!m.rotation.allFinite()) m.rotation.setIdentity();
+  m.rotation = detail::kabsch_rotation(H);
   m.translation = cb - m.rotation * ca;
   return m;
 }
@@ -305,19 +317,25 @@ class Garment {
     auto& x = store_.positions();
     if (reference_.cols() != x.cols()) return;
     Index nb = 0;
+    Vec3<Scalar> ca = Vec3<Scalar>::Zero(), cb = Vec3<Scalar>::Zero();
+    for (const auto& o : openings_) {
+      const Index f = o.component.first, c = o.component.count;
+      ca += reference_.middleCols(f, c).rowwise().sum();
+      cb += x.middleCols(f, c).rowwise().sum();
+      nb += c;
+    }
+    ca /= Scalar(nb);
+    cb /= Scalar(nb);
+    Eigen::Matrix<Scalar, 3, 3> H = Eigen::Matrix<Scalar, 3, 3>::Zero();
     for (const auto& o : openings_)
-      nb += o.component.count;
-    Points3<Scalar> from(3, nb), to(3, nb);
-    Index k = 0;
-    for (const auto& o : openings_)
-      for (Index i = 0; i < o.component.count; ++i, ++k) {
-        from.col(k) = reference_.col(o.component.first + i);
-        to.col(k) = x.col(o.component.first + i);
-      }
-    const RigidMotion<Scalar> m = best_rigid_motion(from, to);
+      for (Index i = o.component.first; i < o.component.first + o.component.count; ++i)
+        H.noalias() += (reference_.col(i) - ca) * (x.col(i) - cb).transpose();
+    RigidMotion<Scalar> m;
+    m.rotation = detail::kabsch_rotation(H);
+    m.translation = cb - m.rotation * ca;
     const auto& w = store_.inverse_masses();
     auto move = [&](Index p) {
-      if (w[p] > Scalar(0)) x.col(p) = m.rotation * x.col(p) + m.translation;
+      if (w[p] > Scalar(0)) x.col(p) = (m.rotation * x.col(p) + m.translation).eval();
     };
     move(skeleton_.center);
     for (const auto& br : skeleton_.branches)
