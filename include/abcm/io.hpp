@@ -12,3 +12,4 @@
 #include "io/point_cloud.hpp"
 #include "io/pcd.hpp"
 #include "io/ply.hpp"
+#include "io/svg.hpp"

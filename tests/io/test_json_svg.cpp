@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Tests of the text formats of abcm::io: JSON (parser, writer, positions, errors).
+// Tests of the text formats of abcm::io: JSON (parser, writer, positions, errors) and SVG.
 #include <abcm/io/json.hpp>
+#include <abcm/io/svg.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -232,4 +234,210 @@ TEST_CASE("json: files", "[io][json]") {
   CHECK_THROWS_WITH(abcm::io::read_json(path),
                     Catch::Contains(path) && Catch::Contains("cannot open"));
   CHECK_THROWS_AS(abcm::io::write_json("/nonexistent-dir/x.json", doc), IoError);
+}
+
+// ===========================================================================
+// SVG
+// ===========================================================================
+namespace {
+
+// A small XML well-formedness check: balanced tags, quoted attributes, only the five
+// predefined entities, no raw '<' or '&' in text. Returns "" or the problem.
+std::string xml_problem(const std::string& s) {
+  std::vector<std::string> open;
+  std::size_t i = 0;
+  if (s.rfind("<?xml", 0) == 0) i = s.find("?>") + 2;
+  while (i < s.size()) {
+    if (s[i] == '&') {
+      bool ok = false;
+      for (const char* e : {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"})
+        ok = ok || s.compare(i, std::strlen(e), e) == 0;
+      if (!ok) return "bad entity at " + std::to_string(i);
+      ++i;
+      continue;
+    }
+    if (s[i] != '<') {
+      ++i;
+      continue;
+    }
+    const std::size_t end = s.find('>', i);
+    if (end == std::string::npos) return "unterminated tag";
+    std::string tag = s.substr(i + 1, end - i - 1);
+    i = end + 1;
+    // Attribute values must be quoted and free of '<'.
+    int quotes = 0;
+    for (const char c : tag) {
+      if (c == '"') ++quotes;
+      if (c == '<') return "'<' inside a tag";
+    }
+    if (quotes % 2 != 0) return "unbalanced quotes in <" + tag + ">";
+    if (!tag.empty() && tag[0] == '/') {
+      const std::string name = tag.substr(1);
+      if (open.empty() || open.back() != name) return "mismatched </" + name + ">";
+      open.pop_back();
+    } else if (!tag.empty() && tag.back() != '/') {
+      open.push_back(tag.substr(0, tag.find(' ')));
+    }
+  }
+  return open.empty() ? "" : "unclosed <" + open.back() + ">";
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1))
+    ++n;
+  return n;
+}
+
+std::vector<std::uint8_t> base64_decode(const std::string& s) {
+  std::vector<std::uint8_t> out;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (const char c : s) {
+    int v;
+    if (c >= 'A' && c <= 'Z') {
+      v = c - 'A';
+    } else if (c >= 'a' && c <= 'z') {
+      v = c - 'a' + 26;
+    } else if (c >= '0' && c <= '9') {
+      v = c - '0' + 52;
+    } else if (c == '+') {
+      v = 62;
+    } else if (c == '/') {
+      v = 63;
+    } else {
+      break;  // '=' padding
+    }
+    acc = (acc << 6) | std::uint32_t(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(std::uint8_t(acc >> bits));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("svg: shapes, escaping, gaps and embedded images", "[io][svg]") {
+  abcm::io::Svg svg(200, 100, "white");
+  abcm::io::SvgStyle red;
+  red.stroke = "red";
+  red.stroke_width = 2.5;
+  red.dash = "4 2";
+  Eigen::Matrix2Xd pts(2, 5);
+  pts << 0, 10, std::nan(""), 30, 40,  //
+      0, 5.5, 1, 7, 1e-12;
+  svg.polyline(pts, red);
+  Eigen::Matrix2Xf tri(2, 3);
+  tri << 1, 2, 3, 4, 5, 6;
+  abcm::io::SvgStyle filled;
+  filled.fill = "#00ff00";
+  filled.opacity = 0.5;
+  svg.polygon(tri, filled);
+  svg.circle(50, 50, 3);
+  svg.line(0, 0, 200, 100);
+  svg.text(10, 20, "a < b & \"c\" > 'd'");
+  abcm::io::Image8 img(3, 2, 3);
+  for (std::size_t i = 0; i < img.data.size(); ++i)
+    img.data[i] = std::uint8_t(40 * i);
+  svg.image(0, 0, 30, 20, img);
+  const std::string s = svg.str();
+
+  CHECK(xml_problem(s).empty());
+  INFO(s);
+  CHECK_THAT(s, Catch::StartsWith("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns="));
+  CHECK(s.find("width=\"200\" height=\"100\" viewBox=\"0 0 200 100\"") != std::string::npos);
+  // The NaN splits the polyline in two; tiny values are written as 0.
+  CHECK(count(s, "<polyline") == 2);
+  CHECK(s.find("points=\"0,0 10,5.5\"") != std::string::npos);
+  CHECK(s.find("points=\"30,7 40,0\"") != std::string::npos);
+  CHECK(s.find("stroke=\"red\" stroke-width=\"2.5\"") != std::string::npos);
+  CHECK(s.find("stroke-dasharray=\"4 2\"") != std::string::npos);
+  CHECK(s.find("<polygon points=\"1,4 2,5 3,6\"") != std::string::npos);
+  CHECK(s.find("opacity=\"0.5\"") != std::string::npos);
+  CHECK(s.find("<circle cx=\"50\" cy=\"50\" r=\"3\"") != std::string::npos);
+  CHECK(s.find(">a &lt; b &amp; &quot;c&quot; &gt; &apos;d&apos;</text>") != std::string::npos);
+  // The embedded PNG decodes to the same pixels.
+  const std::string marker = "data:image/png;base64,";
+  const std::size_t at = s.find(marker);
+  REQUIRE(at != std::string::npos);
+  const std::vector<std::uint8_t> png =
+      base64_decode(s.substr(at + marker.size(), s.find('"', at) - at - marker.size()));
+  const abcm::io::Image8 back = abcm::io::decode_png8(png.data(), png.size(), "embedded");
+  CHECK(back.data == img.data);
+
+  CHECK_THROWS_AS(svg.circle(0, 0, -1), std::invalid_argument);
+  CHECK_THROWS_AS(svg.line(0, std::nan(""), 1, 1), std::invalid_argument);
+  Eigen::Matrix2Xd bad(2, 2);
+  bad << 0, std::nan(""), 0, 0;
+  CHECK_THROWS_AS(svg.polygon(bad), std::invalid_argument);
+  CHECK_THROWS_AS(svg.polyline(Eigen::Matrix3Xd(3, 2)), std::invalid_argument);
+  CHECK_THROWS_AS(abcm::io::Svg(0, 10), std::invalid_argument);
+
+  const std::string path = temp_path("shapes.svg");
+  svg.save(path);
+  const std::vector<std::uint8_t> saved = abcm::io::detail::read_file_bytes(path);
+  CHECK(std::string(saved.begin(), saved.end()) == s);
+  std::remove(path.c_str());
+  CHECK_THROWS_AS(svg.save("/nonexistent/x.svg"), IoError);
+}
+
+TEST_CASE("svg: line plots with nice ticks, gaps, reference lines and a legend", "[io][svg]") {
+  abcm::io::PlotSeries a;
+  a.label = "S <waist>";
+  for (int i = 0; i < 10; ++i) {
+    a.x.push_back(i);
+    a.y.push_back(0.13 + 0.74 * i / 9.0);
+  }
+  abcm::io::PlotSeries b;
+  b.label = "gap";
+  b.x = {0, 1, 2, 3};
+  b.y = {0.5, std::nan(""), 0.6, 0.7};
+  b.markers = true;
+  abcm::io::PlotOptions opt;
+  opt.title = "opening size";
+  opt.x_label = "frame";
+  opt.y_label = "S";
+  opt.y_lines = {0.5};
+
+  const abcm::io::PlotFrame f = abcm::io::plot_frame({a, b}, opt);
+  CHECK(f.x_ticks == std::vector<double>{0, 2, 4, 6, 8, 10});
+  REQUIRE(f.y_ticks.size() == 6);
+  CHECK(f.y_ticks.front() == 0.0);
+  CHECK(f.y_ticks.back() == Approx(1.0));
+  CHECK(f.y_ticks[1] == Approx(0.2));
+  CHECK(f.px(f.x0) == f.left);
+  CHECK(f.px(f.x1) == f.right);
+  CHECK(f.py(f.y0) == f.bottom);
+  CHECK(f.py(f.y1) == Approx(f.top));
+  CHECK(f.py(0.9) < f.py(0.1));  // up is up
+
+  const std::string s = abcm::io::line_plot({a, b}, opt).str();
+  CHECK(xml_problem(s).empty());
+  // Series a: one polyline starting at its first sample; b: two pieces around the NaN.
+  const std::string first =
+      abcm::io::detail::svg_number(f.px(0)) + "," + abcm::io::detail::svg_number(f.py(0.13));
+  CHECK(s.find("points=\"" + first + " ") != std::string::npos);
+  CHECK(count(s, "<polyline") == 2);  // b's first piece has a single point: no polyline
+  CHECK(count(s, "<circle") == 3);    // b's markers at its finite samples
+  CHECK(s.find(">S &lt;waist&gt;</text>") != std::string::npos);
+  CHECK(s.find(">opening size</text>") != std::string::npos);
+  CHECK(s.find("rotate(-90") != std::string::npos);
+  CHECK(s.find(">0.4</text>") != std::string::npos);  // a y tick label
+  const std::string ref_y = abcm::io::detail::svg_number(f.py(0.5));
+  CHECK(s.find("y1=\"" + ref_y + "\" x2=\"" + abcm::io::detail::svg_number(f.right) + "\" y2=\"" +
+               ref_y + "\" stroke=\"#555555\"") != std::string::npos);
+
+  // Degenerate data still gives a valid picture; inconsistent series are rejected.
+  abcm::io::PlotSeries flat;
+  flat.x = {1, 1};
+  flat.y = {2, 2};
+  CHECK(xml_problem(abcm::io::line_plot({flat}).str()).empty());
+  CHECK(xml_problem(abcm::io::line_plot({}).str()).empty());
+  abcm::io::PlotSeries odd;
+  odd.x = {1, 2};
+  odd.y = {1};
+  CHECK_THROWS_AS(abcm::io::line_plot({odd}), std::invalid_argument);
 }
