@@ -212,6 +212,14 @@ TEMPLATE_TEST_CASE("json: matrices as arrays of rows", "[io][json]", float, doub
   const Eigen::Matrix<TestType, 3, 1> v(TestType(1), TestType(2), TestType(3));
   CHECK(abcm::io::matrix_to_json(v).dump() == "[1,2,3]");
   CHECK(abcm::io::json_to_matrix<TestType>(abcm::io::matrix_to_json(v), 3, 1) == v);
+  // A dynamic 3 x N matrix stays an array of rows for N = 1 and N = 0.
+  const Eigen::Matrix<TestType, 3, Eigen::Dynamic> one = loop.leftCols(1);
+  CHECK(abcm::io::matrix_to_json(one).dump() ==
+        "[[" + Json(double(one(0, 0))).dump() + "],[-1],[" + Json(double(one(2, 0))).dump() + "]]");
+  CHECK(abcm::io::json_to_matrix<TestType>(abcm::io::matrix_to_json(one), 3, 1) == one);
+  const Eigen::Matrix<TestType, 3, Eigen::Dynamic> none(3, 0);
+  CHECK(abcm::io::matrix_to_json(none).dump() == "[[],[],[]]");
+  CHECK(abcm::io::json_to_matrix<TestType>(parse_json("[[],[],[]]"), 3, 0).cols() == 0);
 
   CHECK_THROWS_WITH(abcm::io::json_to_matrix<TestType>(parse_json("[[1,2],[3]]", "m.json")),
                     Catch::Contains("m.json:1:8") && Catch::Contains("row 1 has 1 entries"));

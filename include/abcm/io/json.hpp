@@ -750,12 +750,13 @@ inline void write_json(const std::string& path, const Json& value, int indent = 
 }
 
 /// @brief A matrix as JSON: an array of rows (`[[r0...], [r1...], ...]`), or a flat array
-/// for a column vector. A 3 x N point matrix becomes three rows x, y, z.
+/// for a compile-time column vector (e.g. `Eigen::Vector3d`). A 3 x N point matrix becomes
+/// three rows x, y, z, also when N happens to be 1 or 0.
 /// @throws std::invalid_argument for non-finite entries.
 template <class Derived>
 Json matrix_to_json(const Eigen::MatrixBase<Derived>& m) {
   Json::Array rows;
-  if (m.cols() == 1) {
+  if constexpr (Derived::ColsAtCompileTime == 1) {
     rows.reserve(static_cast<std::size_t>(m.rows()));
     for (Index r = 0; r < m.rows(); ++r)
       rows.emplace_back(static_cast<double>(m(r, 0)));
