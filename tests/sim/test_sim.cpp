@@ -446,8 +446,7 @@ TEST_CASE("ground truth agrees with the rendering", "[sim][truth]") {
     REQUIRE(gt.skeleton.branches.size() == gt.openings.size());
     // depth and cloud agree: the cloud point of a garment pixel is on the camera ray
     const Index mid = Index(240) * 640 + 320;
-    if (std::isfinite(f.depth(240, 320)))
-      CHECK(f.cloud.points(2, mid) == Approx(f.depth(240, 320)));
+    if (std::isfinite(f.depth(240, 320))) CHECK(f.cloud.xyz(2, mid) == Approx(f.depth(240, 320)));
   }
 }
 

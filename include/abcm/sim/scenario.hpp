@@ -97,13 +97,13 @@ struct FrameTruth {
 /// @brief One simulated sensor frame: images, organized cloud and ground truth.
 template <class Scalar>
 struct Frame {
-  int index = 0;                  ///< frame index
-  Scalar time = Scalar(0);        ///< seconds
-  DepthImage depth;               ///< registered depth with sensor noise, metres, NaN = missing
-  ColorImage color;               ///< registered colour (with noise)
-  LabelImage label;               ///< noise-free PixelLabel per pixel
-  OrganizedPoints<Scalar> cloud;  ///< depth back-projected, camera frame
-  FrameTruth<Scalar> truth;       ///< ground truth
+  int index = 0;                 ///< frame index
+  Scalar time = Scalar(0);       ///< seconds
+  DepthImage depth;              ///< registered depth with sensor noise, metres, NaN = missing
+  ColorImage color;              ///< registered colour (with noise)
+  LabelImage label;              ///< noise-free PixelLabel per pixel
+  io::PointCloud<Scalar> cloud;  ///< organized cloud: depth back-projected, camera frame
+  FrameTruth<Scalar> truth;      ///< ground truth
 };
 
 /// @brief A deterministic simulated scene: garment, cloth, hand, sensor and ground truth.

@@ -20,6 +20,7 @@
 #include <random>
 #include <vector>
 
+#include "../io/point_cloud.hpp"
 #include "camera.hpp"
 #include "image.hpp"
 #include "renderer.hpp"
@@ -198,33 +199,25 @@ void apply_kinect_noise(RenderBuffers& buffers, const KinectNoise<Scalar>& noise
   apply_kinect_noise(buffers, noise, seed, scratch);
 }
 
-/// @brief An organized point cloud: one point per pixel (camera frame, metres, NaN where the
-/// depth is missing) and its colour, `width` x `height`, row-major. View it with
-/// `abcm::perception::OrganizedCloud<Scalar>::from_packed(c.points, c.width, c.height)`.
-template <class Scalar>
-struct OrganizedPoints {
-  int width = 0;           ///< pixels per row
-  int height = 0;          ///< rows
-  Points3<Scalar> points;  ///< 3 x (width * height), column = y * width + x
-  ColorImage color;        ///< registered colour
-};
-
-/// @brief Back-projects registered depth to an organized cloud in the camera frame, reusing
-/// the storage of `cloud`.
+/// @brief Back-projects registered depth (and colour) to an organized io::PointCloud in the
+/// camera frame (NaN points where the depth is missing), reusing the storage of `cloud`.
+/// View it with `abcm::perception::OrganizedCloud<Scalar>::from_packed(cloud.xyz, w, h)`.
 template <class Scalar>
 void depth_to_cloud(const DepthImage& depth, const ColorImage& color, const Intrinsics<Scalar>& k,
-                    OrganizedPoints<Scalar>& cloud) {
-  cloud.width = static_cast<int>(depth.cols());
-  cloud.height = static_cast<int>(depth.rows());
-  if (cloud.points.cols() != depth.size()) cloud.points.resize(3, depth.size());
-  cloud.color = color;
+                    io::PointCloud<Scalar>& cloud) {
+  const int w = static_cast<int>(depth.cols()), h = static_cast<int>(depth.rows());
+  cloud.width = w;
+  cloud.height = h;
+  if (cloud.xyz.cols() != depth.size()) cloud.xyz.resize(3, depth.size());
+  const bool with_colour = color.width == w && color.height == h && color.channels == 3;
+  cloud.rgba.resize(with_colour ? static_cast<std::size_t>(4 * depth.size()) : 0);
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
   const Scalar ifx = Scalar(1) / k.fx, ify = Scalar(1) / k.fy;
-  Scalar* p = cloud.points.data();
+  Scalar* p = cloud.xyz.data();
   const float* d = depth.data();
-  for (int y = 0; y < cloud.height; ++y) {
+  for (int y = 0; y < h; ++y) {
     const Scalar ry = (Scalar(y) - k.cy) * ify;
-    for (int x = 0; x < cloud.width; ++x, p += 3, ++d) {
+    for (int x = 0; x < w; ++x, p += 3, ++d) {
       const Scalar z = Scalar(*d);
       if (!(z == z)) {
         p[0] = p[1] = p[2] = nan;
@@ -235,13 +228,23 @@ void depth_to_cloud(const DepthImage& depth, const ColorImage& color, const Intr
       p[2] = z;
     }
   }
+  if (with_colour) {
+    const std::uint8_t* c = color.data.data();
+    std::uint8_t* o = cloud.rgba.data();
+    for (Index i = 0; i < depth.size(); ++i, c += 3, o += 4) {
+      o[0] = c[0];
+      o[1] = c[1];
+      o[2] = c[2];
+      o[3] = 255;
+    }
+  }
 }
 
 /// @brief Back-projects registered depth to a new organized cloud in the camera frame.
 template <class Scalar>
-OrganizedPoints<Scalar> depth_to_cloud(const DepthImage& depth, const ColorImage& color,
-                                       const Intrinsics<Scalar>& k) {
-  OrganizedPoints<Scalar> cloud;
+io::PointCloud<Scalar> depth_to_cloud(const DepthImage& depth, const ColorImage& color,
+                                      const Intrinsics<Scalar>& k) {
+  io::PointCloud<Scalar> cloud;
   depth_to_cloud(depth, color, k, cloud);
   return cloud;
 }

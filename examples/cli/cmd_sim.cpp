@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file cmd_sim.cpp
+/// @brief `abcm sim`: runs a simulated scenario and writes the sensor frames and ground truth.
+///
+/// Output (docs/simulation.md): DIR/camera.json, DIR/ground_truth.json and per frame
+/// DIR/frame_NNNN/{color.png, depth.png (16-bit, millimetres), cloud.pcd}.
+#include <abcm/io.hpp>
+#include <abcm/sim.hpp>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include "command.hpp"
+
+namespace {
+
+void usage() {
+  std::printf(
+      "usage: abcm sim --garment CATEGORY --scenario NAME --out DIR [options]\n"
+      "  --garment     leg_warmer | pants | shorts | skirt | t_shirt | sweater | cap\n"
+      "  --scenario    flat | lift | cap | dress\n"
+      "  --out DIR     output folder (created)\n"
+      "  --background  black | multicolor        (default black)\n"
+      "  --seed S      random seed               (default 1)\n"
+      "  --frames N    number of frames          (default 90)\n"
+      "  --size        child | adult             (default child)\n"
+      "  --resolution M  mesh edge length in m   (default 0.02)\n"
+      "  --pcd         ascii | binary | binary_compressed (default binary)\n"
+      "  --no-noise    exact depth and colour\n"
+      "  --slip        dress: the grasp lets go (at --slip-frame, default 75)\n"
+      "  --crossing-arm  an extra arm crosses the view\n"
+      "writes DIR/camera.json, DIR/ground_truth.json, "
+      "DIR/frame_NNNN/{color.png,depth.png,cloud.pcd}\n");
+}
+
+int run_sim(const std::vector<std::string>& args) {
+  std::string garment, scenario, out, background = "black", size = "child", pcd = "binary";
+  std::uint64_t seed = 1;
+  int frames = 90;
+  abcm::sim::ScenarioOptions<double> opt;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        usage();
+        return 0;
+      } else if (a == "--garment") {
+        garment = value();
+      } else if (a == "--scenario") {
+        scenario = value();
+      } else if (a == "--out") {
+        out = value();
+      } else if (a == "--background") {
+        background = value();
+      } else if (a == "--seed") {
+        seed = std::stoull(value());
+      } else if (a == "--frames") {
+        frames = std::stoi(value());
+      } else if (a == "--size") {
+        size = value();
+      } else if (a == "--resolution") {
+        opt.mesh.resolution = std::stod(value());
+      } else if (a == "--pcd") {
+        pcd = value();
+      } else if (a == "--no-noise") {
+        opt.noise.enabled = false;
+      } else if (a == "--slip") {
+        opt.slip = true;
+      } else if (a == "--slip-frame") {
+        opt.slip_frame = std::stoi(value());
+      } else if (a == "--crossing-arm") {
+        opt.crossing_arm = true;
+      } else {
+        throw std::invalid_argument("unknown option " + a);
+      }
+    }
+    if (garment.empty() || scenario.empty() || out.empty())
+      throw std::invalid_argument("--garment, --scenario and --out are required");
+    if (frames < 1) throw std::invalid_argument("--frames must be >= 1");
+    if (background == "black")
+      opt.background = abcm::sim::Background::Black;
+    else if (background == "multicolor")
+      opt.background = abcm::sim::Background::Multicolor;
+    else
+      throw std::invalid_argument("--background must be black or multicolor");
+    abcm::io::PcdEncoding encoding = abcm::io::PcdEncoding::binary;
+    if (pcd == "ascii")
+      encoding = abcm::io::PcdEncoding::ascii;
+    else if (pcd == "binary_compressed")
+      encoding = abcm::io::PcdEncoding::binary_compressed;
+    else if (pcd != "binary")
+      throw std::invalid_argument("--pcd must be ascii, binary or binary_compressed");
+    opt.size = size;
+
+    abcm::sim::Scenario<double> sim(garment, scenario, seed, opt);
+    std::filesystem::create_directories(out);
+    abcm::io::write_json(out + "/camera.json", abcm::sim::camera_to_json(sim.camera(), &opt.noise));
+    abcm::io::Json truth = abcm::io::Json::object();
+    truth.set("format", "abcm-sim-ground-truth");
+    truth.set("format_version", abcm::sim::kTruthFormatVersion);
+    truth.set("category", garment);
+    truth.set("size", size);
+    truth.set("scenario", scenario);
+    truth.set("seed", static_cast<double>(seed));
+    truth.set("background", background);
+    truth.set("frame_rate", opt.frame_rate);
+    truth.set("entry_opening", sim.garment_template().entry_opening);
+    truth.set("frame_layout", "frame_%04d/{color.png,depth.png,cloud.pcd}");
+    abcm::io::Json all = abcm::io::Json::array();
+    abcm::sim::Frame<double> frame;
+    for (int f = 0; f < frames; ++f) {
+      if (f > 0) sim.advance();
+      sim.render(frame);
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%04d", f);
+      const std::string dir = out + "/" + name;
+      std::filesystem::create_directories(dir);
+      abcm::io::write_png(dir + "/color.png", frame.color);
+      abcm::io::write_depth_png(dir + "/depth.png", frame.depth);
+      abcm::io::write_pcd(dir + "/cloud.pcd", frame.cloud, encoding);
+      abcm::io::Json fj = abcm::sim::frame_truth_to_json(frame.truth);
+      fj.set("directory", std::string(name));
+      all.push_back(fj);
+      std::printf("frame %4d/%d  t=%.3f s  %s%s", f + 1, frames, double(frame.time),
+                  frame.truth.grasped ? "grasped" : "free", frame.truth.flat ? ", flat" : "");
+      for (const auto& o : frame.truth.openings)
+        std::printf("  S(%s)=%.3f", o.name.c_str(), double(o.opening_size));
+      std::printf("  -> %s\n", dir.c_str());
+      std::fflush(stdout);
+    }
+    truth.set("frames", all);
+    abcm::io::write_json(out + "/ground_truth.json", truth, 1);
+    std::printf("wrote %d frames, camera.json and ground_truth.json to %s\n", frames, out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "abcm sim: %s\n", e.what());
+    if (garment.empty() || scenario.empty() || out.empty()) usage();
+    return 2;
+  }
+}
+
+const abcm::cli::Registration reg("sim", "simulate a garment scenario: RGB-D frames + ground truth",
+                                  run_sim);
+
+}  // namespace
