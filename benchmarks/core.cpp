@@ -14,7 +14,8 @@
 ///   the counter points_per_second counts points.
 /// - BM_AbcmIteration/N: one sweep over the full local constraint set of one ABCM
 ///   built with the default parameters (planarity, N angles, N(N-3)/2 minimum
-///   distances, N distances), starting from the perturbed chain.
+///   distances, N distances; the writhe bound C3 is benchmarked separately),
+///   starting from the perturbed chain.
 #include <benchmark/benchmark.h>
 
 #include <abcm/abcm.hpp>
@@ -45,6 +46,11 @@ abcm::Points3<S> circle(Eigen::Index n) {
 }
 
 constexpr int kSweeps = 10;
+
+/// The local constraint set of one ABCM (Sec. IV without the writhe bound, which
+/// has its own benchmarks in benchmarks/writhe.cpp).
+using LocalSolver = abcm::Solver<abcm::PlanarityConstraint<S>, abcm::AngleConstraint<S>,
+                                 abcm::MinDistanceConstraint<S>, abcm::DistanceConstraint<S>>;
 
 // Restores the perturbed chain, then runs kSweeps Gauss-Seidel sweeps.
 template <class SolverT>
@@ -100,7 +106,7 @@ void BM_AbcmIteration(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
   abcm::ParticleStore<S> store;
   const auto bc = abcm::add_boundary_component(store, circle(n));
-  abcm::AbcmSolver<S> solver;
+  LocalSolver solver;
   abcm::add_abcm_constraints(solver, store, bc);
   const abcm::Points3<S> start = perturbed_circle(n, S(0.5), 11u);
   abcm::Points3<S> x = start;

@@ -15,13 +15,13 @@
 /// `NDEBUG` does not turn it off. Bad user input is reported through return
 /// statuses or exceptions instead.
 #ifndef ABCM_ASSERT
-#define ABCM_ASSERT(cond, msg)                                                         \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::fprintf(stderr, "abcm: assertion '%s' failed at %s:%d: %s\n", #cond,        \
-                   __FILE__, __LINE__, msg);                                           \
-      std::abort();                                                                    \
-    }                                                                                  \
+#define ABCM_ASSERT(cond, msg)                                                            \
+  do {                                                                                    \
+    if (!(cond)) {                                                                        \
+      std::fprintf(stderr, "abcm: assertion '%s' failed at %s:%d: %s\n", #cond, __FILE__, \
+                   __LINE__, msg);                                                        \
+      std::abort();                                                                       \
+    }                                                                                     \
   } while (false)
 #endif
 
@@ -43,6 +43,16 @@ template <class Scalar>
 using VecX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 namespace detail {
+/// `T` in a context that takes no part in template argument deduction, so that
+/// an Eigen expression converts to it (e.g. a `Vec3<Scalar>` parameter given `UnitZ()`).
+template <class T>
+struct NonDeducedHolder {
+  using type = T;  ///< T itself
+};
+/// `T`, not deduced.
+template <class T>
+using NonDeduced = typename NonDeducedHolder<T>::type;
+
 /// The smallest squared length abcm treats as non-zero (a segment, a normal).
 /// Below it the quantity is degenerate and handled as a special case instead
 /// of being divided by: 1e-12 (float, 1 um^2) or 1e-24 (double).

@@ -49,14 +49,15 @@ struct BoundaryComponent {
 /// `direction`, so that the opening is oriented along `direction` by the
 /// right-hand rule.
 /// @param points 3 x N, N >= 3, finite.
-/// @param direction desired direction of the opening; a zero vector keeps the given order.
+/// @param direction desired direction of the opening (any 3-vector expression, e.g.
+///        `Eigen::Vector3d::UnitZ()`); a zero vector keeps the given order.
 /// @param inverse_mass inverse mass of the new particles.
 /// @throws std::invalid_argument for N < 3 or non-finite input.
 template <class Scalar, class Derived>
-BoundaryComponent add_boundary_component(ParticleStore<Scalar>& store,
-                                         const Eigen::MatrixBase<Derived>& points,
-                                         const Vec3<Scalar>& direction = Vec3<Scalar>::Zero(),
-                                         Scalar inverse_mass = Scalar(1)) {
+BoundaryComponent add_boundary_component(
+    ParticleStore<Scalar>& store, const Eigen::MatrixBase<Derived>& points,
+    const detail::NonDeduced<Vec3<Scalar>>& direction = Vec3<Scalar>::Zero(),
+    Scalar inverse_mass = Scalar(1)) {
   if (points.rows() != 3 || points.cols() < 3)
     throw std::invalid_argument("abcm::add_boundary_component: need a 3 x N chain with N >= 3");
   if (!points.allFinite() || !direction.allFinite())
