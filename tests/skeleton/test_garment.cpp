@@ -369,3 +369,44 @@ TEST_CASE("skeleton prediction: Kabsch fit, pinned points, idempotence", "[skele
   g.follow_openings();
   CHECK((g.store().positions() - once).cwiseAbs().maxCoeff() < 1e-15);
 }
+
+TEST_CASE("the examples of docs/garments.md work as written", "[skeleton][garment][docs]") {
+  abcm::Garmentd pants = abcm::make_garment<double>(abcm::GarmentCategory::Pants);
+  const abcm::Index leg = pants.find_opening("left_leg");
+
+  abcm::GarmentGeometry<double> geo;
+  geo.category = abcm::GarmentCategory::LegWarmer;
+  geo.entry = 0;
+  geo.center = abcm::Vec3<double>(0, 0, 0.05);
+  const abcm::Vec3<double> up(0, 0.15, 0.05), down(0, -0.15, 0.05);
+  geo.openings.push_back(
+      {"upper", abcm::elliptic_opening<double>(up, {0, -1, 0}, {1, 0, 0}, 0.05, 0.03, 32)});
+  geo.openings.push_back(
+      {"lower", abcm::elliptic_opening<double>(down, {0, 1, 0}, {1, 0, 0}, 0.04, 0.025, 32)});
+  abcm::Points3<double> upper_branch(3, 2), lower_branch(3, 2);
+  upper_branch << 0, 0, 0.075, 0.15, 0.05, 0.05;
+  lower_branch << 0, 0, -0.075, -0.15, 0.05, 0.05;
+  geo.branches = {upper_branch, lower_branch};
+  abcm::GarmentParameters<double> params;
+  params.attachment.alignment_tolerance = 0.25;
+  abcm::Garmentd warmer(geo, params);
+  CHECK(warmer.max_violation() < 1e-9);
+  CHECK(warmer.skeleton().end_point(1) == warmer.store().size() - 1);
+
+  auto P = pants.opening_points(leg);
+  P.colwise() += abcm::Vec3<double>(0.05, 0.0, 0.02);
+  abcm::SolverSettings<double> settings;
+  settings.iterations = 10;
+  const auto stats = pants.solve(settings);
+  CHECK(stats.max_violation_after < stats.max_violation_before);
+  const abcm::Vec3<double> centre = pants.opening_center(leg);
+  const abcm::Vec3<double> normal = pants.opening_normal(leg);
+  const double S = abcm::relative_opening_size(pants.opening_points(pants.entry_index()));
+  CHECK(centre.allFinite());
+  CHECK(normal.norm() == Approx(1.0));
+  CHECK(S > 0.5);
+  const auto paths = abcm::dressing_paths(pants);
+  CHECK(paths.size() == 2);
+  const abcm::DressingPath<double> to_leg = abcm::dressing_path(pants, leg);
+  CHECK(to_leg.length() > 0.5);
+}

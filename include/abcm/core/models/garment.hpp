@@ -283,8 +283,10 @@ class Garment {
   /// The solver with every constraint of the model.
   const Solver& solver() const { return solver_; }
 
-  /// Points of opening `k` (3 x N block of the store).
+  /// Points of opening `k` (read-only 3 x N block of the store).
   auto opening_points(Index k) const { return opening(k).component.points(store_); }
+  /// Points of opening `k` (writable 3 x N block of the store).
+  auto opening_points(Index k) { return opening(k).component.points(store_); }
   /// Centre \f$ m_p \f$ of opening `k` (mean point, as in Eq. 21).
   Vec3<Scalar> opening_center(Index k) const { return mean_point(opening_points(k)); }
   /// Unit normal \f$ \hat n_p \f$ (Eq. 14) of opening `k`, pointing into the garment; zero
