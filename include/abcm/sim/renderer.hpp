@@ -105,7 +105,8 @@ class Renderer {
     normals_.setZero(3, nv);
     for (const auto& t : triangles) {
       const Vec3<Scalar> a = vertices.col(t[0]), b = vertices.col(t[1]), c = vertices.col(t[2]);
-      const Vec3<Scalar> fn = (b - a).cross(c - a);
+      Vec3<Scalar> fn = (b - a).cross(c - a);
+      if (fn.dot(a - camera_.translation) > Scalar(0)) fn = -fn;  // two-sided: face the camera
       normals_.col(t[0]) += fn;
       normals_.col(t[1]) += fn;
       normals_.col(t[2]) += fn;

@@ -184,7 +184,8 @@ void apply_kinect_noise(RenderBuffers& buffers, const KinectNoise<Scalar>& noise
     for (std::size_t i = 0; i < n; i += 3) {
       std::uint64_t r = rng.next();
       for (std::size_t k = 0; k < 3 && i + k < n; ++k, r >>= 16) {
-        const int v = static_cast<int>(c[i + k]) + static_cast<int>((r & 0xFFFF) % range) - amp;
+        const int v =
+            static_cast<int>(c[i + k]) + static_cast<int>(((r & 0xFFFF) * range) >> 16) - amp;
         c[i + k] = static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
       }
     }
