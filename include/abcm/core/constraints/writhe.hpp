@@ -29,6 +29,9 @@ struct WritheConstraint {
   Index count = 0;                      ///< number of points N (>= 4 for a non-zero writhe)
   Scalar max_writhe = Scalar(0.25);     ///< \f$ d_{Wr} \f$ (Eq. 13), >= 0
   ConstraintSettings<Scalar> settings;  ///< strength and compliance
+  /// Longest move of a point in one rigid projection, in mean segment lengths
+  /// (see project(); 0 = the unlimited step of Eq. 1).
+  Scalar max_step = Scalar(0.1);
 
   /// Inequality C3 <= 0.
   ConstraintKind kind() const { return ConstraintKind::LessEqual; }
@@ -59,21 +62,44 @@ struct WritheConstraint {
 
   /// @brief Rigid projection (Eq. 1 with inverse masses): computes the writhe
   /// first and the gradient only while the bound is violated.
+  ///
+  /// Eq. (1) linearises a quantity that is far from linear (a coil's writhe
+  /// gradient is small, so the full step is long) and a long step can carry one
+  /// strand through another, which flips the writhe by 2 instead of uncoiling.
+  /// So the step is shortened until no point moves farther than `max_step` times
+  /// the chain's mean segment length (0 disables the limit); repeated
+  /// projections then uncoil gradually.
   template <class X, class W>
   ProjectionResult<Scalar> project(X& x, const W& w) const {
     const auto P = x.middleCols(first, count);
     const Scalar wr = writhe(P);
     const Scalar c = (wr < Scalar(0) ? -wr : wr) - max_writhe;
-    if (!(c > Scalar(0))) {
-      ProjectionResult<Scalar> satisfied;
-      return satisfied;
-    }
+    ProjectionResult<Scalar> result;
+    result.violation = c > Scalar(0) ? c : Scalar(0);
+    if (!(c > Scalar(0))) return result;
     Points3<Scalar>& buffer = gradient_buffer();  // grown once, never shrunk
     if (buffer.cols() < count) buffer.resize(3, count);
     auto g = buffer.leftCols(count);
     writhe_gradient(P, g);
     if (wr < Scalar(0)) g = -g;
-    return project_pbd(*this, x, w, g, c);
+    const Scalar denom = weighted_gradient_norm(*this, w, g);
+    if (!(denom > detail::min_projection_denominator<Scalar>())) return result;
+    Scalar step = -settings.strength * c / denom;
+    if (max_step > Scalar(0)) {
+      Scalar longest(0);
+      for (Index k = 0; k < count; ++k) {
+        const Scalar d = w[first + k] * g.col(k).norm();
+        if (d > longest) longest = d;
+      }
+      const Scalar limit = max_step * arc_length(P) / Scalar(count);
+      const Scalar reach = (step < Scalar(0) ? -step : step) * longest;
+      if (reach > limit) step *= limit / reach;
+    }
+    using std::isfinite;
+    if (!isfinite(step)) return result;
+    apply_gradient_step(*this, x, w, g, step);
+    result.moved = true;
+    return result;
   }
 
  private:

@@ -358,6 +358,62 @@ void writhe_gradient(const Eigen::MatrixBase<Derived>& P, const Eigen::MatrixBas
   detail::indicatrix_area_gradient(P, G, 1.0 / (2.0 * double(EIGEN_PI)));
 }
 
+/// @brief Writhe modulo 2 by Fuller's local formula, in \f$ (-1, 1] \f$, O(N).
+///
+/// \f$ Wr \equiv A/2\pi - 1 \pmod 2 \f$ with A the signed area enclosed by the tangent
+/// indicatrix (the spherical polygon of the unit segment directions, each turn
+/// a great-circle arc), computed as a fan of van Oosterom-Strackee triangles.
+/// writhe(P) - writhe_mod2(P) is an even integer that changes only when the
+/// chain passes through itself: a strand-passage detector, and with a cached
+/// integer an O(N) exact update of the writhe (see docs/writhe.md).
+/// Zero-length segments are skipped; fewer than 2 directions give 0.
+template <class Derived>
+ScalarOf<Derived> writhe_mod2(const Eigen::MatrixBase<Derived>& P) {
+  using S = ScalarOf<Derived>;
+  ABCM_ASSERT(P.rows() == 3, "abcm::writhe_mod2 needs a 3 x N matrix");
+  const Index n = P.cols();
+  if (n < 4 || !P.allFinite()) return S(0);
+  Points3<double> t(3, n);
+  Index m = 0;
+  double scale2 = 0;
+  for (Index k = 0; k < n; ++k)
+    scale2 = std::max(
+        scale2, (P.col(k + 1 == n ? 0 : k + 1) - P.col(k)).template cast<double>().squaredNorm());
+  for (Index k = 0; k < n; ++k) {
+    const Vec3<double> a = (P.col(k + 1 == n ? 0 : k + 1) - P.col(k)).template cast<double>();
+    const double l2 = a.squaredNorm();
+    if (l2 > 1e-28 * scale2) t.col(m++) = a / std::sqrt(l2);
+  }
+  if (m < 2) return S(0);
+  // Fan centre: the axis direction farthest from every antipode -t_k.
+  Vec3<double> c = Vec3<double>::UnitZ();
+  double best = -1;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = -1; sign <= 1; sign += 2) {
+      Vec3<double> e = Vec3<double>::Zero();
+      e[axis] = sign;
+      double worst = 2;
+      for (Index k = 0; k < m; ++k)
+        worst = std::min(worst, 1.0 + e.dot(t.col(k)));
+      if (worst > best) {
+        best = worst;
+        c = e;
+      }
+    }
+  double area = 0;  // sum of signed triangle solid angles (c, t_k, t_k+1), mod 4 pi
+  for (Index k = 0; k < m; ++k) {
+    const Vec3<double> a = t.col(k), b = t.col(k + 1 == m ? 0 : k + 1);
+    const double num = c.dot(a.cross(b));
+    const double den = 1.0 + c.dot(a) + c.dot(b) + a.dot(b);
+    area += 2.0 * std::atan2(num, den);
+  }
+  const double two_pi = 2.0 * double(EIGEN_PI);
+  double w = area / two_pi - 1.0;
+  w -= 2.0 * std::floor((w + 1.0) / 2.0);  // into [-1, 1)
+  if (w <= -1.0) w += 2.0;                 // into (-1, 1]
+  return S(w);
+}
+
 /// @brief writhe() and writhe_gradient() together; returns the writhe.
 template <class Derived, class DerivedG>
 ScalarOf<Derived> writhe_and_gradient(const Eigen::MatrixBase<Derived>& P,

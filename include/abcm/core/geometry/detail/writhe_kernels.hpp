@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -41,6 +42,9 @@ S pair_half_solid_angle(const Vec3<S>& A, const Vec3<S>& B, const Vec3<S>& C, co
   using std::sqrt;
   const S dA = sqrt(A.squaredNorm()), dB = sqrt(B.squaredNorm());
   const S dC = sqrt(C.squaredNorm()), dD = sqrt(D.squaredNorm());
+  // Segments sharing a point (a zero-length segment between them) are coplanar.
+  const S tiny = S(1e-12) * (dA + dB + dC + dD);
+  if (!(dA > tiny && dB > tiny && dC > tiny && dD > tiny)) return S(0);
   const S T = A.dot(ai.cross(aj));
   const S x1 = dA * dB * dC + A.dot(B) * dC + A.dot(C) * dB + B.dot(C) * dA;
   const S x2 = dA * dC * dD + A.dot(C) * dD + A.dot(D) * dC + C.dot(D) * dA;
@@ -93,7 +97,8 @@ inline WritheWorkspace& writhe_workspace() {
 // T2 = 2 A . (a_i x a_j); x1, x2 = twice the van Oosterom-Strackee denominators of
 // triangles ABC and ACD, every dot product by polarisation from squared distances;
 // w = (x1 + i T)(x2 + i T) scaled to unit size (any positive scale keeps the
-// argument); a degenerate pair (w = 0: a zero-length segment) becomes the factor 1.
+// argument). A pair whose segments share a point (a zero-length segment between
+// them; distances relative to the unit RMS radius) is coplanar: the factor 1.
 // Inputs: centred coordinates x, y, z (N + 1, point N = point 0), segment vectors
 // ax, ay, az and squared lengths l2, squared distances s0 and distances d0 from p_i,
 // s1 and d1 from p_{i+1}; output: the pair terms wr + i wi for j = j0 .. jmax.
@@ -125,8 +130,10 @@ inline WritheWorkspace& writhe_workspace() {
       const double im = T2 * (x1 + x2);                                                      \
       const double scale = std::abs(re) + std::abs(im);                                      \
       const double inv = 1.0 / (scale + std::numeric_limits<double>::min());                 \
-      wr[j] = re * inv + (scale == 0.0 ? 1.0 : 0.0);                                         \
-      wi[j] = im * inv;                                                                      \
+      const double dmin = std::min(std::min(dA, dB), std::min(dC, dD));                      \
+      const bool apart = dmin > 1e-12;                                                       \
+      wr[j] = apart ? re * inv : 1.0;                                                        \
+      wi[j] = apart ? im * inv : 0.0;                                                        \
     }                                                                                        \
   }
 
