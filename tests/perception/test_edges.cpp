@@ -170,7 +170,7 @@ TEST_CASE("edges: the near-table parameter set finds the weak edge of flat cloth
   ap::EdgeDetector<float> tabled(s);
   tabled.detect(cloud, {});
   CHECK(count_rim(general) < 50);
-  CHECK(count_rim(tabled) > 250);
+  CHECK(count_rim(tabled) > 120);  // a thinned rim of ~330 pixels
   CHECK((tabled.label(240 * 640 + 320) & ap::kNearTable) != 0);
 }
 

@@ -11,6 +11,10 @@
 
 namespace ap = abcm::perception;
 
+#if defined(__GNUC__) && !defined(__clang__)
+// operator delete below frees what operator new below mallocs; GCC cannot see the pairing
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 // Counts heap allocations (program-wide) so a test can assert that a tracker frame
 // allocates nothing after warm-up.
 namespace {

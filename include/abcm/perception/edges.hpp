@@ -35,10 +35,10 @@ template <class Scalar>
 struct EdgeParameters {
   /// Half baseline of the neighbour differences whose cross product is the normal.
   Scalar normal_radius = Scalar(0.012);
-  /// Distance of the two opposite neighbours whose normals are compared.
+  /// Distance of the neighbours whose normals are compared with the pixel's.
   Scalar edge_radius = Scalar(0.012);
   /// Normal-angle difference (radians) above which a pixel is a normal edge.
-  Scalar max_angle = Scalar(0.6);
+  Scalar max_angle = Scalar(0.45);
   /// Depth jump (m) at depth z = 0 that makes a depth discontinuity...
   Scalar depth_jump = Scalar(0.012);
   /// ...plus this times z^2 (Kinect noise grows with the square of the depth).
@@ -71,6 +71,9 @@ struct EdgeDetectorSettings {
   /// Half width (pixels) of the depth-aware box filter applied to depth before normals
   /// (points move along their rays; neighbours across a depth jump are ignored); 0 = off.
   int smoothing = 2;
+  /// Thin normal edges to one pixel: keep a pixel only where the normal angle is a local
+  /// maximum across the edge (non-maximum suppression).
+  bool thin_edges = true;
   int threads = 1;  ///< 1 or 2 (a persistent helper thread)
 };
 
@@ -87,9 +90,10 @@ struct PixelRect {
 /// A pixel's normal is the cross product of the differences of its horizontal and
 /// vertical neighbours at `normal_radius` (converted to pixels with its depth and the
 /// focal length; one-sided where a neighbour is missing or across a depth jump),
-/// oriented toward the camera. A pixel is a *normal edge* when the angle between the
-/// normals of its two neighbours at `edge_radius` on opposite sides (horizontally or
-/// vertically) exceeds `max_angle` (Ueckermann et al.), and a *depth edge* when a neighbour is
+/// oriented toward the camera. A pixel is a *normal edge* when the angle between its
+/// normal and the normal of a neighbour at `edge_radius` (left, right, up or down) exceeds
+/// `max_angle` (Ueckermann et al.) and, with `thin_edges`, is a local maximum across the
+/// edge; and a *depth edge* when a neighbour is
 /// farther by more than \f$ j_0 + j_2 z^2 \f$ (the occluding side of a discontinuity) or has no
 /// depth. Pixels within `table_band` of the table plane use the second parameter set.
 template <class Scalar_>
@@ -155,13 +159,14 @@ class EdgeDetector {
       if (!e.empty()) {
         const std::size_t area = std::size_t(e.x1 - e.x0) * std::size_t(e.y1 - e.y0);
         if (edges_.size() < edge_count_ + area) edges_.resize(edge_count_ + area);
-        const PixelRect fetch_rect = clip(rects[r], m2 + 2 * sm), normal_rect = clip(rects[r], m1);
+        const PixelRect fetch_rect = clip(rects[r], m2 + 2 * sm),
+                        normal_rect = clip(rects[r], m1 + 1);
         parallel_rows(fetch_rect, [&](int y, int x0, int x1) { fetch_row(cloud, y, x0, x1); });
         parallel_rows(clip(rects[r], m2 + sm),
                       [&](int y, int x0, int x1) { smooth_h_row(y, x0, x1); });
         parallel_rows(clip(rects[r], m2), [&](int y, int x0, int x1) { smooth_v_row(y, x0, x1); });
         parallel_rows(normal_rect, [&](int y, int x0, int x1) { normal_row(y, x0, x1); });
-        edge_rows(e);
+        edge_rows(rects[r]);
       }
       offsets_[r + 1] = edge_count_;
     }
@@ -217,6 +222,8 @@ class EdgeDetector {
     hs_.assign(n, Scalar(0));
     hc_.assign(n, Scalar(0));
     labels_.assign(n, 0);
+    axis_.assign(n, 0);
+    score_.assign(n, Scalar(1));
     edges_.resize(n);
     for (auto& part : part_edges_)
       part.resize(n);
@@ -376,58 +383,97 @@ class EdgeDetector {
     }
   }
 
-  void edge_row(int y, int x0, int x1, std::int32_t* out, std::size_t& count) {
+  // Pass 1 of the edges: depth edges, normal and near-table flags, and the normal-angle
+  // score (the smallest cosine between opposite neighbours' normals) with its axis.
+  void score_row(int y, int x0, int x1) {
     const std::size_t w = std::size_t(width_);
     const int W = int(width_), H = int(height_);
     for (int x = x0; x < x1; ++x) {
       const std::size_t i = std::size_t(y) * w + std::size_t(x);
       const Scalar z0 = z_[i];
       std::uint8_t lab = 0;
+      Scalar score(1);
+      std::uint8_t axis = 0;
       if (z0 > Scalar(0)) {
         bool near = false;
         const EdgeParameters<Scalar>& p = params_at(i, near);
         if (near) lab |= kNearTable;
         const Scalar jmp = jump(p, z0);
-        const bool has_n = nx_[i] == nx_[i];
-        if (has_n) lab |= kHasNormal;
+        if (nx_[i] == nx_[i]) lab |= kHasNormal;
         if (p.depth_edges) {
-          // discontinuity test at two pixels; outside the image counts as "no neighbour"
+          // Discontinuity test at two pixels. A neighbour without depth makes an edge only
+          // when the pixel between is missing too (isolated dropouts are no silhouettes).
           const std::size_t d = 2;
           const Scalar far = std::numeric_limits<Scalar>::infinity();
-          const Scalar zl = x >= 2 ? z_[i - d] : -far, zr = x + 2 < W ? z_[i + d] : -far;
-          const Scalar zu = y >= 2 ? z_[i - d * w] : -far, zd = y + 2 < H ? z_[i + d * w] : -far;
-          // missing depth (NaN) fails `> 0`; -far marks the image border, which is no edge
-          auto is_edge = [&](Scalar zn) {
-            return zn - z0 > jmp || (p.missing_is_edge && zn != -far && !(zn > Scalar(0)));
+          const bool l = x >= 2, r = x + 2 < W, u = y >= 2, b = y + 2 < H;
+          const Scalar zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
+          const Scalar zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
+          const Scalar zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
+          const Scalar zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
+          // -far marks the image border, which is no edge; NaN fails `> 0`
+          auto is_edge = [&](Scalar zn, Scalar zn1) {
+            return zn - z0 > jmp || zn1 - z0 > jmp ||
+                   (p.missing_is_edge && zn != -far && !(zn > Scalar(0)) && !(zn1 > Scalar(0)));
           };
-          if (is_edge(zl) || is_edge(zr) || is_edge(zu) || is_edge(zd)) lab |= kDepthEdge;
+          if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
+            lab |= kDepthEdge;
         }
-        if (p.normal_edges && !(lab & kDepthEdge)) {
-          // Ueckermann et al.: the angle between the normals on opposite sides of the pixel
+        if (p.normal_edges) {
+          // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
           const int k = step_for(p.edge_radius, Scalar(1) / z0);
-          const Scalar cos_max = cos_max_[near ? 1 : 0];
           const Scalar limit = jmp + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
-          const bool hx = x >= k && x + k < W, hy = y >= k && y + k < H;
-          const std::size_t pairs[2][2] = {{i - std::size_t(k), i + std::size_t(k)},
-                                           {i - std::size_t(k) * w, i + std::size_t(k) * w}};
-          for (int q = 0; q < 2; ++q) {
-            if (!(q == 0 ? hx : hy)) continue;
-            const std::size_t a = pairs[q][0], b = pairs[q][1];
-            if (!(std::abs(z_[a] - z0) < limit) || !(std::abs(z_[b] - z0) < limit)) continue;
-            const Scalar c = nx_[a] * nx_[b] + ny_[a] * ny_[b] + nz_[a] * nz_[b];
-            if (c < cos_max) {  // NaN normals compare false
-              lab |= kNormalEdge;
-              break;
+          const bool ok[4] = {x >= k, x + k < W, y >= k, y + k < H};
+          const std::size_t kk = std::size_t(k);
+          const std::size_t nb[4] = {i - kk, i + kk, i - kk * w, i + kk * w};
+          for (int q = 0; q < 4; ++q) {
+            if (!ok[q]) continue;
+            const std::size_t j = nb[q];
+            if (!(std::abs(z_[j] - z0) < limit)) continue;
+            const Scalar c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
+            if (c < score) {  // NaN normals compare false
+              score = c;
+              axis = std::uint8_t(q / 2);
             }
           }
         }
+      }
+      labels_[i] = lab;
+      score_[i] = score;
+      axis_[i] = axis;
+    }
+  }
+
+  // Pass 2: normal edges where the score passes the threshold (and, thinned, is a local
+  // maximum of the angle across the edge); lists the edge pixels.
+  void edge_row(int y, int x0, int x1, std::int32_t* out, std::size_t& count) {
+    const std::size_t w = std::size_t(width_);
+    const int W = int(width_), H = int(height_);
+    const bool thin = settings_.thin_edges;
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = std::size_t(y) * w + std::size_t(x);
+      std::uint8_t lab = labels_[i];
+      const Scalar c = score_[i];
+      if (!(lab & kDepthEdge) && c < cos_max_[(lab & kNearTable) ? 1 : 0]) {
+        bool keep = true;
+        if (thin) {
+          if (axis_[i] == 0) {
+            if (x > 0) keep = keep && c <= score_[i - 1];
+            if (x + 1 < W) keep = keep && c <= score_[i + 1];
+          } else {
+            if (y > 0) keep = keep && c <= score_[i - w];
+            if (y + 1 < H) keep = keep && c <= score_[i + w];
+          }
+        }
+        if (keep) lab |= kNormalEdge;
       }
       labels_[i] = lab;
       if (lab & (kNormalEdge | kDepthEdge)) out[count++] = std::int32_t(i);
     }
   }
 
-  void edge_rows(const PixelRect& r) {
+  void edge_rows(const PixelRect& raw) {
+    const PixelRect r = clip(raw, 0);
+    parallel_rows(clip(raw, 1), [&](int y, int x0, int x1) { score_row(y, x0, x1); });
     const int rows = r.y1 - r.y0;
     if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 8192) {
       const int mid = r.y0 + rows / 2;
@@ -458,7 +504,8 @@ class EdgeDetector {
   Scalar focal_ = Scalar(525), inv_focal_ = Scalar(1) / Scalar(525);
   Scalar cos_max_[2] = {Scalar(0), Scalar(0)};
   std::vector<Scalar> rx_, ry_, rz_, x_, y_, z_, nx_, ny_, nz_, hs_, hc_;
-  std::vector<std::uint8_t> labels_;
+  std::vector<Scalar> score_;
+  std::vector<std::uint8_t> labels_, axis_;
   std::vector<std::int32_t> edges_;
   std::vector<std::int32_t> part_edges_[2];
   std::vector<PixelRect> rects_;

@@ -31,11 +31,19 @@ struct TrackerSettings {
   bool use_icp = true;      ///< run reverse ICP
   bool use_voronoi = true;  ///< run the Voronoi step
   Scalar voronoi_gain = Scalar(0.5);  ///< Voronoi step gain in [0, 1]
-  int min_edge_points = 8;            ///< fewer edge points: the opening is not moved by vision
-  int max_edge_points = 600;          ///< more: a regular subsample is used (bounds the cost)
+  /// Constant-velocity prediction: before the vision step every opening is shifted by the
+  /// motion of its centre in the previous frame (times this factor; 0 = off).
+  Scalar prediction = Scalar(1);
+  int min_edge_points = 8;    ///< fewer edge points: the opening is not moved by vision
+  int max_edge_points = 600;  ///< more: a regular subsample is used (bounds the cost)
   /// An object closer to the camera than a model point by more than this crosses its view ray.
   Scalar occlusion_margin = Scalar(0.05);
-  int occlusion_min_points = 2;  ///< occluded model points that make the whole opening occluded
+  /// The opening counts as occluded (not moved by vision) when at least this many of its
+  /// points are occluded...
+  int occlusion_min_points = 2;
+  /// ...and at least this fraction of them (0: any `occlusion_min_points` suffice; a hand
+  /// holding the rim hides a few points without stopping the tracking of the rest).
+  Scalar occlusion_min_fraction = Scalar(0.25);
   SolverSettings<Scalar> solver = [] {
     SolverSettings<Scalar> s;
     s.iterations = 10;
@@ -88,7 +96,9 @@ class Tracker {
   void set_settings(const TrackerSettings<Scalar>& s) {
     if (!(s.range > Scalar(0)) || !(s.voronoi_gain >= Scalar(0) && s.voronoi_gain <= Scalar(1)) ||
         s.min_edge_points < 1 || s.max_edge_points < s.min_edge_points ||
+        !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
+        !(s.occlusion_min_fraction >= Scalar(0) && s.occlusion_min_fraction <= Scalar(1)) ||
         !(s.intrinsics.fx > Scalar(0)) || !(s.intrinsics.fy > Scalar(0)) ||
         !s.camera_rotation.allFinite() || !s.camera_translation.allFinite())
       throw std::invalid_argument("abcm::perception::Tracker: bad settings");
@@ -100,6 +110,11 @@ class Tracker {
   const TrackerSettings<Scalar>& settings() const { return settings_; }
   /// The edge detector (its buffers show the last frame's regions of interest).
   const EdgeDetector<Scalar>& edge_detector() const { return detector_; }
+  /// Forgets the motion history (call when the garment model is re-initialised).
+  void reset() {
+    velocity_.resize(3, 0);
+    previous_.resize(3, 0);
+  }
   /// Diagnostics of the last frame.
   const FrameDiagnostics<Scalar>& diagnostics() const { return diag_; }
 
@@ -112,6 +127,18 @@ class Tracker {
     const std::size_t n_open = std::size_t(garment.opening_count());
     if (diag_.openings.size() != n_open) diag_.openings.resize(n_open);
     if (rects_.size() != n_open) rects_.resize(n_open);
+    if (velocity_.cols() != Index(n_open)) {
+      velocity_ = Points3<Scalar>::Zero(3, Index(n_open));
+      previous_ = Points3<Scalar>::Zero(3, Index(n_open));
+      for (std::size_t k = 0; k < n_open; ++k)
+        previous_.col(Index(k)) = garment.opening_center(Index(k));
+    }
+    // 0. constant-velocity prediction
+    if (settings_.prediction > Scalar(0))
+      for (std::size_t k = 0; k < n_open; ++k) {
+        auto P = garment.opening(Index(k)).component.points(garment.store());
+        P.colwise() += settings_.prediction * velocity_.col(Index(k));
+      }
     diag_.occluded_openings = 0;
     const Eigen::Matrix<Scalar, 3, 3>& R = settings_.camera_rotation;
     const Vec3<Scalar>& t = settings_.camera_translation;
@@ -141,7 +168,8 @@ class Tracker {
         if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
       }
       od.occluded_points = in_front;
-      od.occluded = in_front >= settings_.occlusion_min_points;
+      od.occluded = in_front >= settings_.occlusion_min_points &&
+                    Scalar(in_front) >= settings_.occlusion_min_fraction * Scalar(P.cols());
       PixelRect r{};
       if (!od.occluded && zmin < std::numeric_limits<Scalar>::infinity()) {
         const Scalar margin = settings_.range * K.fx / zmin + Scalar(2);
@@ -204,6 +232,13 @@ class Tracker {
     // 4. constraint solve of the whole garment (openings, skeleton, attachments)
     const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
     diag_.constraint_violation = stats.max_violation_after;
+    for (std::size_t k = 0; k < n_open; ++k) {
+      const Vec3<Scalar> c = garment.opening_center(Index(k));
+      // no vision, no motion estimate: an occluded opening is not extrapolated further
+      velocity_.col(Index(k)) = diag_.openings[k].moved ? Vec3<Scalar>(c - previous_.col(Index(k)))
+                                                        : Vec3<Scalar>::Zero();
+      previous_.col(Index(k)) = c;
+    }
     const auto t3 = clock::now();
     const auto ms = [](auto a, auto b) {
       return std::chrono::duration<double, std::milli>(b - a).count();
@@ -235,6 +270,7 @@ class Tracker {
   FrameDiagnostics<Scalar> diag_;
   std::vector<PixelRect> rects_;
   Points3<Scalar> edge_buffer_;
+  Points3<Scalar> velocity_, previous_;  // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;
 };
 
