@@ -457,7 +457,11 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
       const PcdField& fd = h.fields[std::size_t(f)];
       return fd.type == 'F' && fd.size == 4 ? double(float(v)) : v;  // the field's precision
     };
-    cloud.xyz.col(Index(i)) << Scalar(value(ix)), Scalar(value(iy)), Scalar(value(iz));
+    // (No comma initializer here: value() may throw.)
+    const double x = value(ix), y = value(iy), z = value(iz);
+    cloud.xyz(0, Index(i)) = Scalar(x);
+    cloud.xyz(1, Index(i)) = Scalar(y);
+    cloud.xyz(2, Index(i)) = Scalar(z);
     if (ic >= 0) {
       // PCL writes colour as the integer of its bits; old files hold the float value.
       const std::string_view s = tok[first[std::size_t(ic)]];
