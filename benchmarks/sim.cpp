@@ -27,7 +27,6 @@ void BM_RenderFrame(benchmark::State& state) {
     r.begin(buf);
     r.draw(buf, s.cloth().positions(), s.mesh().triangles, s.garment_color(),
            abcm::sim::kLabelGarment);
-    r.finish(buf);
     abcm::sim::apply_kinect_noise(buf, s.options().noise, ++seed, scratch);
     benchmark::DoNotOptimize(buf.depth.data());
   }

@@ -133,7 +133,8 @@ class Renderer {
       raster(out, t, label);
   }
 
-  /// @brief Ends a frame: empty depth (+inf) becomes NaN.
+  /// @brief Ends a frame: empty depth (+inf) becomes NaN. Needed only for exact images:
+  /// apply_kinect_noise() does the same on the way.
   void finish(RenderBuffers& out) const {
     float* d = out.depth.data();
     for (Index i = 0; i < out.depth.size(); ++i)

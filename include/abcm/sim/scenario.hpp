@@ -273,7 +273,7 @@ class Scenario {
         const float zb = buf.depth(py, px);
         o.visible[std::size_t(i)] = !(Scalar(zb) < o.loop_camera(2, i) - Scalar(0.01));
       }
-    renderer_.finish(buf);
+    if (!options_.noise.enabled) renderer_.finish(buf);  // the noise pass maps +inf to NaN too
     apply_kinect_noise(buf, options_.noise, detail::mix64(seed_ * 7919ULL + std::uint64_t(frame_)),
                        scratch_);
     buf.depth.swap(f.depth);

@@ -44,8 +44,7 @@ struct KinectNoise {
   Scalar edge_dropout = Scalar(0.7);  ///< probability that a pixel behind a silhouette is missing
   Scalar front_edge_dropout = Scalar(0.25);  ///< same for the pixel in front of the silhouette
   Scalar random_dropout = Scalar(0.001);     ///< probability of any pixel missing
-  int color_noise =
-      3;  ///< colour noise: uniform integers in [-color_noise, color_noise] per channel
+  int color_noise = 3;  ///< colour noise: integers in [-color_noise, color_noise] per channel
 
   /// Axial standard deviation \f$ \sigma_z(z) = 0.0012 + 0.0019 (z - 0.4)^2 \f$ (Nguyen 2012).
   Scalar axial_sigma(Scalar z) const {
@@ -108,7 +107,8 @@ struct FastRng {
 };
 }  // namespace detail
 
-/// @brief Applies the Kinect noise model to a noise-free rendering, in place: missing pixels
+/// @brief Applies the Kinect noise model to a noise-free rendering, in place (depth +inf, as
+/// Renderer::begin() leaves empty pixels, becomes NaN like any out-of-range depth): missing pixels
 /// along silhouettes (judged on the clean depth), axial Gaussian noise, disparity
 /// quantisation, range limits, random dropouts and colour noise. Deterministic from `seed`.
 /// @param scratch reusable work buffer (resized as needed), to avoid a per-frame allocation.
@@ -176,17 +176,20 @@ void apply_kinect_noise(RenderBuffers& buffers, const KinectNoise<Scalar>& noise
     }
     z[i] = zn;
   }
-  const int amp = static_cast<int>(noise.color_noise);
-  if (amp > 0) {  // uniform integer noise in [-amp, amp] per channel
-    const std::uint64_t range = static_cast<std::uint64_t>(2 * amp + 1);
+  const int amp = std::min(noise.color_noise, 127);
+  if (amp > 0) {  // integer noise in [-amp, amp] per channel, 3 random bits per channel
+    int lut[8];
+    for (int j = 0; j < 8; ++j)
+      lut[j] = (j * (2 * amp + 1)) / 8 - amp;
+    if (amp == 3) lut[7] = 0;  // exactly uniform on -3..3 except a slightly likelier 0
     std::uint8_t* c = buffers.color.data.data();
     const std::size_t n = buffers.color.data.size();
-    for (std::size_t i = 0; i < n; i += 3) {
+    for (std::size_t i = 0; i < n; i += 21) {
       std::uint64_t r = rng.next();
-      for (std::size_t k = 0; k < 3 && i + k < n; ++k, r >>= 16) {
-        const int v =
-            static_cast<int>(c[i + k]) + static_cast<int>(((r & 0xFFFF) * range) >> 16) - amp;
-        c[i + k] = static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
+      const std::size_t end = std::min(n, i + 21);
+      for (std::size_t k = i; k < end; ++k, r >>= 3) {
+        const int v = static_cast<int>(c[k]) + lut[r & 7u];
+        c[k] = static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
       }
     }
   }
