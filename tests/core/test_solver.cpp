@@ -174,21 +174,16 @@ TEST_CASE("fast paths reproduce the generic projection", "[solver]") {
   auto q = p;
   q.smoothness = S(0.4);
   abcm::add_abcm_constraints(fast, store, bc, q);  // a second set with phi < pi/2
-  abcm::Solver<PlanarityConstraint<S>, user::Generic<AngleConstraint<S>>,
+  abcm::Solver<user::Generic<PlanarityConstraint<S>>, user::Generic<AngleConstraint<S>>,
                user::Generic<MinDistanceConstraint<S>>, user::Generic<DistanceConstraint<S>>>
       generic;
-  abcm::Solver<PlanarityConstraint<S>, user::Sequential<AngleConstraint<S>>,
+  abcm::Solver<user::Sequential<PlanarityConstraint<S>>, user::Sequential<AngleConstraint<S>>,
                user::Sequential<MinDistanceConstraint<S>>, user::Sequential<DistanceConstraint<S>>>
       sequential;
   fast.for_each([&](const auto& c) {
     using C = std::decay_t<decltype(c)>;
-    if constexpr (std::is_same_v<C, PlanarityConstraint<S>>) {
-      generic.add(c);
-      sequential.add(c);
-    } else {
-      generic.add(user::Generic<C>{c});
-      sequential.add(user::Sequential<C>{{c}});
-    }
+    generic.add(user::Generic<C>{c});
+    sequential.add(user::Sequential<C>{{c}});
   });
   REQUIRE(generic.size() == fast.size());
   const Points3<S> start = perturbed(store.positions(), S(0.03), 5u);

@@ -51,56 +51,106 @@ struct PlanarityConstraint {
   /// \f$ C_4 \f$ at positions `x`.
   template <class X>
   Scalar value(const X& x) const {
-    if (count < 3) return -max_mean_squared_distance;  // no polygon, no plane
-    const auto P = x.middleCols(first, count);
-    const Vec3<Scalar> m = mean_point(P);
-    const Vec3<Scalar> n = polygon_normal(P);
-    const Scalar nn = n.squaredNorm();
-    if (!(nn > detail::tiny_squared_norm<Scalar>())) return -max_mean_squared_distance;
-    using std::sqrt;
-    const Vec3<Scalar> nh = n / sqrt(nn);
-    Scalar sum(0);
-    for (Index i = 0; i < count; ++i) {
-      const Scalar s = nh.dot(P.col(i) - m);
-      sum += s * s;
-    }
-    return sum / Scalar(count) - max_mean_squared_distance;
+    const Fit f = fit(x.middleCols(first, count));
+    if (!f.defined) return -max_mean_squared_distance;
+    return f.mean_sq - max_mean_squared_distance;
   }
 
   /// \f$ C_4 \f$ and its gradient into the 3 x N matrix `g`.
   template <class X, class G>
   Scalar evaluate(const X& x, G& g) const {
-    using std::sqrt;
-    if (count < 3) {
-      g.setZero();
-      return -max_mean_squared_distance;
-    }
     const auto P = x.middleCols(first, count);
-    const Vec3<Scalar> m = mean_point(P);
-    const Vec3<Scalar> n = polygon_normal(P);
-    const Scalar nn = n.squaredNorm();
-    if (!(nn > detail::tiny_squared_norm<Scalar>())) {
+    const Fit f = fit(P);
+    if (!f.defined) {
       g.setZero();
       return -max_mean_squared_distance;
     }
-    const Scalar len_n = sqrt(nn);
-    const Vec3<Scalar> nh = n / len_n;
-    Scalar sum(0);
-    Vec3<Scalar> v = Vec3<Scalar>::Zero();
-    for (Index i = 0; i < count; ++i) {
-      const Vec3<Scalar> r = P.col(i) - m;
-      const Scalar s = nh.dot(r);
-      sum += s * s;
-      v += s * r;
-      g.col(i) = s * nh;  // the s_j n term; the u x c_j term is added below
-    }
-    const Vec3<Scalar> u = (v - nh * nh.dot(v)) / len_n;
-    const Scalar two_over_n = Scalar(2) / Scalar(count);
+    for (Index j = 0; j < count; ++j)
+      g.col(j) = f.gradient(P.col(j == 0 ? count - 1 : j - 1), P.col(j),
+                            P.col(j + 1 == count ? 0 : j + 1));
+    return f.mean_sq - max_mean_squared_distance;
+  }
+
+  /// @brief Rigid projection (Eq. 1 with inverse masses; used by the solver when
+  /// `settings.compliance` is 0), with exactly the operations of project_pbd() with
+  /// evaluate() but without storing the gradient: a satisfied chain costs two
+  /// passes over its points, a violated one four.
+  template <class X, class W>
+  ProjectionResult<Scalar> project(X& x, const W& w) const {
+    using std::isfinite;
+    auto P = x.middleCols(first, count);
+    const Fit f = fit(P);
+    ProjectionResult<Scalar> result;
+    if (!f.defined) return result;
+    const Scalar c = f.mean_sq - max_mean_squared_distance;
+    if (!(c > Scalar(0))) return result;  // satisfied (or NaN)
+    result.violation = c;
+    Scalar denom(0);
+    for (Index j = 0; j < count; ++j)
+      denom += w[first + j] * f.gradient(P.col(j == 0 ? count - 1 : j - 1), P.col(j),
+                                         P.col(j + 1 == count ? 0 : j + 1))
+                                  .squaredNorm();
+    if (!(denom > detail::min_projection_denominator<Scalar>())) return result;
+    const Scalar step = -settings.strength * c / denom;
+    if (!isfinite(step)) return result;
+    // Move point j with the gradient at the positions before this projection:
+    // keep the original of the previous point and of point 0.
+    const Vec3<Scalar> first_point = P.col(0);
+    Vec3<Scalar> prev = P.col(count - 1);
     for (Index j = 0; j < count; ++j) {
-      const Vec3<Scalar> c = P.col(j == 0 ? count - 1 : j - 1) - P.col(j + 1 == count ? 0 : j + 1);
-      g.col(j) = two_over_n * (g.col(j) + u.cross(c));
+      const Vec3<Scalar> cur = P.col(j);
+      const Vec3<Scalar> g =
+          f.gradient(prev, cur, j + 1 == count ? first_point : Vec3<Scalar>(P.col(j + 1)));
+      P.col(j) += (step * w[first + j]) * g;
+      prev = cur;
     }
-    return sum / Scalar(count) - max_mean_squared_distance;
+    result.moved = true;
+    return result;
+  }
+
+ private:
+  // The plane fit shared by value(), evaluate() and project(): mean point, unit
+  // shoelace normal and the second moments M = sum r r^T of r = p - m, from which
+  // \sum_i s_i^2 = n^T M n and v = \sum_i s_i r_i = M n.
+  struct Fit {
+    bool defined = false;
+    Vec3<Scalar> m;
+    Vec3<Scalar> nh;       // unit normal
+    Vec3<Scalar> u;        // (I - nh nh^T) v / |n_p|
+    Scalar mean_sq{0};     // (1/N) sum_i s_i^2
+    Scalar two_over_n{0};  // 2 / N
+
+    // (2/N) (u x c_j + s_j nh), c_j = p_{j-1} - p_{j+1} (DESIGN.md form of Eq. 16-19).
+    template <class A, class B, class C>
+    Vec3<Scalar> gradient(const A& prev, const B& cur, const C& next) const {
+      const Vec3<Scalar> cj = prev - next;
+      return two_over_n * (u.cross(cj) + nh.dot(cur - m) * nh);
+    }
+  };
+
+  template <class P>
+  Fit fit(const P& points) const {
+    using std::sqrt;
+    Fit f;
+    if (count < 3) return f;  // no polygon, no plane
+    f.m = mean_point(points);
+    Vec3<Scalar> n = Vec3<Scalar>::Zero();
+    Eigen::Matrix<Scalar, 3, 3> M = Eigen::Matrix<Scalar, 3, 3>::Zero();
+    detail::for_each_centred_edge(points, f.m,
+                                  [&](const Vec3<Scalar>& prev, const Vec3<Scalar>& r) {
+                                    n += prev.cross(r);
+                                    M.noalias() += r * r.transpose();
+                                  });
+    const Scalar nn = n.squaredNorm();
+    if (!(nn > detail::tiny_squared_norm<Scalar>())) return f;
+    const Scalar len_n = sqrt(nn);
+    f.nh = n / len_n;
+    const Vec3<Scalar> v = M * f.nh;
+    f.mean_sq = f.nh.dot(v) / Scalar(count);
+    f.u = (v - f.nh * f.nh.dot(v)) / len_n;
+    f.two_over_n = Scalar(2) / Scalar(count);
+    f.defined = true;
+    return f;
   }
 };
 

@@ -43,6 +43,25 @@ ScalarOf<Derived> arc_length(const Eigen::MatrixBase<Derived>& P) {
   return length;
 }
 
+namespace detail {
+/// @brief Calls `f(r_prev, r_i)` for every vertex i of the closed polygon P, with
+/// \f$ r_i = p_i - m \f$ and `r_prev` the previous vertex's (cyclically): the loop of
+/// polygon_normal(), shared with the constraints that need more per-vertex sums.
+template <class Derived, class F>
+void for_each_centred_edge(const Eigen::MatrixBase<Derived>& P, const Vec3<ScalarOf<Derived>>& m,
+                           F&& f) {
+  using S = ScalarOf<Derived>;
+  const Index n = P.cols();
+  if (n < 1) return;
+  Vec3<S> prev = P.col(n - 1) - m;
+  for (Index i = 0; i < n; ++i) {
+    const Vec3<S> cur = P.col(i) - m;
+    f(prev, cur);
+    prev = cur;
+  }
+}
+}  // namespace detail
+
 /// @brief Shoelace normal \f$ n_p = \sum_{i=1}^{N} p_i \times p_{i+1} \f$ (Eq. 14).
 ///
 /// Perpendicular to a planar polygon, with length twice its area, oriented by
@@ -53,16 +72,11 @@ template <class Derived>
 Vec3<ScalarOf<Derived>> polygon_normal(const Eigen::MatrixBase<Derived>& P) {
   ABCM_ASSERT(P.rows() == 3, "polygon_normal needs a 3 x N matrix");
   using S = ScalarOf<Derived>;
-  const Index n = P.cols();
   Vec3<S> normal = Vec3<S>::Zero();
-  if (n < 3) return normal;
-  const Vec3<S> m = mean_point(P);
-  Vec3<S> prev = P.col(n - 1) - m;
-  for (Index i = 0; i < n; ++i) {
-    const Vec3<S> cur = P.col(i) - m;
+  if (P.cols() < 3) return normal;
+  detail::for_each_centred_edge(P, mean_point(P), [&](const Vec3<S>& prev, const Vec3<S>& cur) {
     normal += prev.cross(cur);
-    prev = cur;
-  }
+  });
   return normal;
 }
 

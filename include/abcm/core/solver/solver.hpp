@@ -42,6 +42,7 @@ struct SolverStatistics {
 };
 
 namespace detail {
+/// True when T is one of Ts.
 template <class T, class... Ts>
 constexpr bool is_one_of() {
   return (std::is_same_v<T, Ts> || ...);
@@ -73,7 +74,9 @@ class Solver {
                 "constraint.hpp (Scalar, arity, settings, kind(), size(), particle(k))");
   static_assert((std::is_same_v<Scalar, typename Constraints::Scalar> && ...),
                 "abcm::Solver: all constraint types must use the same Scalar");
+  /// 3 x M positions of all particles.
   using Positions = Points3<Scalar>;
+  /// M inverse masses (0 = pinned).
   using InverseMasses = VecX<Scalar>;
 
   /// True when this solver holds constraints of type `C`.
@@ -94,7 +97,9 @@ class Solver {
     std::get<std::vector<C>>(constraints_).push_back(constraint);
   }
 
-  /// All constraints of type `C`, in projection order (mutable: change strengths freely).
+  /// @brief All constraints of type `C`, in projection order (mutable: change strengths
+  /// and parameters freely; to add constraints use add(), which also records the
+  /// particles they need).
   template <class C>
   std::vector<C>& constraints() {
     static_assert(holds<C>, "abcm::Solver::constraints: type not held");
