@@ -1,44 +1,162 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file cmd_demo.cpp
-/// @brief `abcm demo`: the most complete scenario the library runs today.
-#include <abcm/abcm.hpp>
+/// @brief `abcm demo`: tracks the openings of a pair of pants through the simulated `lift`
+/// scenario (Kinect noise), prints the progress per frame and draws the tracked openings
+/// against the truth and the relative opening size S over time.
+#include <abcm/io/svg.hpp>
 #include <cstdio>
-#include <random>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "command.hpp"
+#include "track_session.hpp"
 
 namespace {
 
-int run_demo(const std::vector<std::string>& args) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--help") {
-      std::printf("usage: abcm demo [--out DIR]\n");
-      return 0;
+// Tracked (solid) and true (dashed) openings of a few frames, top view (x, y) and side view
+// (x, z) of the table frame.
+void draw_openings(
+    const std::string& path,
+    const std::vector<std::pair<abcm::Points3<double>, abcm::Points3<double>>>& shots,
+    const std::vector<int>& frames) {
+  const double W = 900, H = 460, pad = 30;
+  abcm::io::Svg svg(W, H, "white");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const auto& s : shots)
+    for (const auto* P : {&s.first, &s.second}) {
+      lo = lo.cwiseMin(P->rowwise().minCoeff());
+      hi = hi.cwiseMax(P->rowwise().maxCoeff());
+    }
+  const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 0.05});
+  const double scale = (W / 2 - 2 * pad) / span;
+  const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+  abcm::io::SvgTextStyle title;
+  title.size = 14;
+  svg.text(pad, 20, "top view (x, y)", title);
+  svg.text(W / 2 + pad, 20, "side view (x, z)", title);
+  for (std::size_t k = 0; k < shots.size(); ++k) {
+    const int ci = int(k) % 6;
+    for (int view = 0; view < 2; ++view) {
+      const double ox = view == 0 ? pad : W / 2 + pad;
+      auto to_svg = [&](const abcm::Points3<double>& P) {
+        Eigen::Matrix2Xd q(2, P.cols() + 1);
+        for (Eigen::Index i = 0; i <= P.cols(); ++i) {
+          const Eigen::Vector3d p = P.col(i % P.cols());
+          const double b = view == 0 ? p.y() - lo.y() : p.z() - lo.z();
+          q.col(i) << ox + (p.x() - lo.x()) * scale, H - pad - b * scale;
+        }
+        return q;
+      };
+      abcm::io::SvgStyle model, truth;
+      model.stroke = truth.stroke = palette[ci];
+      model.stroke_width = 2;
+      truth.dash = "4 3";
+      svg.polyline(to_svg(shots[k].first), model);
+      svg.polyline(to_svg(shots[k].second), truth);
     }
   }
-  // A 32-point waist opening, crumpled by noise, restored by the ABCM constraints.
-  const int n = 32;
-  abcm::Points3<double> waist(3, n);
-  for (int i = 0; i < n; ++i) {
-    const double t = 2.0 * EIGEN_PI * i / n;
-    waist.col(i) << 0.15 * std::cos(t), 0.08 * std::sin(t), 0.0;
+  abcm::io::SvgTextStyle legend;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    legend.fill = palette[int(k / std::max<std::size_t>(1, shots.size() / frames.size())) % 6];
+    svg.text(pad + 90.0 * double(k), H - 8, "frame " + std::to_string(frames[k]), legend);
   }
-  abcm::ParticleStore<double> store;
-  const auto bc = abcm::add_boundary_component(store, waist, Eigen::Vector3d::UnitZ().eval());
-  abcm::AbcmSolver<double> solver;
-  abcm::add_abcm_constraints(solver, store, bc);
-  std::mt19937 rng(1);
-  std::normal_distribution<double> noise(0.0, 0.01);
-  for (int frame = 0; frame < 10; ++frame) {
-    for (Eigen::Index k = 0; k < store.positions().size(); ++k) store.positions().data()[k] += noise(rng);
-    const auto stats = solver.solve(store);
-    std::printf("frame %2d  violation %.2e -> %.2e  S = %.3f  L = %.4f m\n", frame,
-                stats.max_violation_before, stats.max_violation_after,
-                abcm::relative_opening_size(bc.points(store)), abcm::arc_length(bc.points(store)));
-  }
-  return 0;
+  legend.fill = "black";
+  svg.text(W - 360, H - 8, "solid: tracked model, dashed: ground truth", legend);
+  svg.save(path);
 }
 
-const abcm::cli::Registration reg("demo", "run the main demo", run_demo);
+int run_demo(const std::vector<std::string>& args) {
+  std::string out_dir = ".";
+  abcm::cli::TrackOptions opt;
+  opt.category = "pants";
+  opt.scenario = "lift";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help") {
+      std::printf("usage: abcm demo [--out DIR] [--frames N] [--seed S]\n");
+      return 0;
+    } else if (args[i] == "--out" && i + 1 < args.size()) {
+      out_dir = args[++i];
+    } else if (args[i] == "--frames" && i + 1 < args.size()) {
+      opt.frames = std::stoi(args[++i]);
+    } else if (args[i] == "--seed" && i + 1 < args.size()) {
+      opt.seed = std::stoull(args[++i]);
+    } else {
+      std::fprintf(stderr, "abcm demo: unknown option '%s'\n", args[i].c_str());
+      return 2;
+    }
+  }
+  try {
+    std::filesystem::create_directories(out_dir);
+    std::printf("abcm demo: tracking the openings of pants through 'lift' (seed %llu, %d frames)\n",
+                static_cast<unsigned long long>(opt.seed), opt.frames);
+    std::vector<abcm::cli::FrameMetrics> metrics;
+    std::vector<std::pair<abcm::Points3<double>, abcm::Points3<double>>> shots;
+    std::vector<int> shot_frames;
+    std::vector<std::string> names;
+    const int every = std::max(1, opt.frames / 3);
+    const auto summary = abcm::cli::run_tracking(
+        opt, metrics,
+        [&](const abcm::cli::FrameMetrics& fm, const abcm::Garment<double>& g,
+            const abcm::sim::FrameTruth<double>& truth) {
+          if (names.empty())
+            for (const auto& o : g.openings())
+              names.push_back(o.name);
+          std::printf("frame %3d/%d  %5.2f ms ", fm.frame, opt.frames, fm.ms);
+          for (std::size_t k = 0; k < fm.openings.size(); ++k)
+            std::printf(" | %s %5.1f mm S %.2f (true %.2f)", names[k].c_str(),
+                        fm.openings[k].error_mm, fm.openings[k].s, fm.openings[k].s_true);
+          std::printf("\n");
+          if (fm.frame == 1 || fm.frame % every == 0) {
+            shot_frames.push_back(fm.frame);
+            for (std::size_t k = 0; k < truth.openings.size(); ++k)
+              shots.emplace_back(g.opening_points(abcm::Index(k)), truth.openings[k].loop_table);
+          }
+        });
+    std::printf(
+        "summary: boundary error %.2f mm mean (max %.2f), S error %.3f, lost %d, %.2f ms/frame\n",
+        summary.error_mean, summary.error_max, summary.s_error_mean, summary.lost_openings,
+        summary.ms_per_frame);
+    const std::string openings_svg = out_dir + "/openings.svg", s_svg = out_dir + "/s_curve.svg";
+    draw_openings(openings_svg, shots, shot_frames);
+    std::vector<abcm::io::PlotSeries> series;
+    const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"};
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      abcm::io::PlotSeries model, truth;
+      model.label = names[k] + " (tracked)";
+      truth.label = names[k] + " (true)";
+      model.colour = truth.colour = colours[k % 4];
+      for (const auto& fm : metrics) {
+        model.x.push_back(fm.frame);
+        model.y.push_back(fm.openings[k].s);
+        truth.x.push_back(fm.frame);
+        truth.y.push_back(fm.openings[k].s_true);
+      }
+      truth.markers = true;
+      series.push_back(model);
+      series.push_back(truth);
+    }
+    abcm::io::PlotOptions po;
+    po.title = "relative opening size S (Eq. 26), pants, lift";
+    po.x_label = "frame";
+    po.y_label = "S";
+    po.y_min = 0;
+    po.y_max = 1;
+    po.y_lines = {0.5};
+    abcm::io::line_plot(series, po).save(s_svg);
+    abcm::io::write_json(out_dir + "/metrics.json",
+                         abcm::cli::tracking_json(opt, metrics, summary, names));
+    std::printf("wrote %s, %s and %s/metrics.json\n", openings_svg.c_str(), s_svg.c_str(),
+                out_dir.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "abcm demo: %s\n", e.what());
+    return 1;
+  }
+}
+
+const abcm::cli::Registration reg("demo",
+                                  "track pants through the simulated lift (pictures in --out)",
+                                  run_demo);
 
 }  // namespace

@@ -1,0 +1,293 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file track_session.hpp
+/// @brief Shared by `abcm track` and `abcm demo`: runs the perception Tracker through a
+/// simulated scenario (initialised from ground truth) and measures it against the truth.
+#pragma once
+
+#include <abcm/abcm.hpp>
+#include <abcm/core/geometry/writhe.hpp>
+#include <abcm/io/json.hpp>
+#include <abcm/perception.hpp>
+#include <abcm/sim.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace abcm::cli {
+
+/// Options of one simulated tracking run.
+struct TrackOptions {
+  std::string category = "pants";      ///< garment category
+  std::string scenario = "lift";       ///< scenario name
+  std::uint64_t seed = 1;              ///< scenario seed
+  int frames = 120;                    ///< frames to track (after frame 0)
+  double occlusion = 0.0;              ///< fraction of frames with an occluder in front
+  std::string config = "constrained";  ///< model configuration (see garment_parameters())
+  int points = 32;                     ///< points per opening
+  bool noise = true;                   ///< Kinect sensor noise
+  /// Render the manipulating hand and arm. Off by default: occlusion is then controlled by
+  /// `occlusion` alone (the simulated hand hides most of a lifted waist).
+  bool show_hand = false;
+  /// Optional change of the tracker settings before the run.
+  std::function<void(perception::TrackerSettings<double>&)> tune;
+};
+
+/// @brief Garment parameters of a named configuration (Fig. 6): `constrained` (k_s = 0.5,
+/// k_Pl = 0.85, d_Wr = 0.25, no stretching), `unconstrained` (no ABCM and no attachment
+/// constraints: pure vision), `no-entanglement` (no planarity, no writhe), `stretch`
+/// (constrained, 50 % stretching), `stretch-no-entanglement` (both).
+inline GarmentParameters<double> garment_parameters(const std::string& config) {
+  GarmentParameters<double> p;
+  if (config == "constrained") {
+  } else if (config == "unconstrained") {
+    p.abcm = AbcmParameters<double>::unconstrained();
+    p.attachment.use_connectedness = p.attachment.use_alignment = false;
+  } else if (config == "no-entanglement") {
+    p.abcm = AbcmParameters<double>::without_entanglement_constraints();
+  } else if (config == "stretch") {
+    p.abcm.stretch_tolerance = 0.5;
+  } else if (config == "stretch-no-entanglement") {
+    p.abcm = AbcmParameters<double>::without_entanglement_constraints();
+    p.abcm.stretch_tolerance = 0.5;
+  } else {
+    throw std::invalid_argument("unknown --config '" + config +
+                                "' (constrained, unconstrained, no-entanglement, stretch, "
+                                "stretch-no-entanglement)");
+  }
+  return p;
+}
+
+/// @brief A Garment model from the simulator's ground truth of one frame (table frame):
+/// every opening resampled to `points` points, the skeleton's branches in opening order.
+inline Garment<double> garment_from_truth(const sim::FrameTruth<double>& truth,
+                                          const GarmentParameters<double>& params, int points) {
+  GarmentGeometry<double> g;
+  GarmentParameters<double> p = params;
+  const auto category = garment_category_from_name(truth.category);
+  if (!category) throw std::invalid_argument("unknown garment category '" + truth.category + "'");
+  g.category = *category;
+  g.center = truth.skeleton.center;
+  for (std::size_t k = 0; k < truth.openings.size(); ++k) {
+    const auto& o = truth.openings[k];
+    g.openings.push_back({o.name, resample_closed(o.loop_table, points)});
+    // Smoothness (Eq. 10) no stronger than the true shape allows: a flattened opening has
+    // sharp ends that k_s = 0.5 would round out.
+    const double full = double(points - 2) / double(points) * EIGEN_PI;
+    const double min_angle = internal_angles(g.openings.back().loop).minCoeff();
+    p.abcm.smoothness = std::min(p.abcm.smoothness, 0.95 * min_angle / full);
+    if (o.entry) g.entry = Index(k);
+    bool found = false;
+    for (std::size_t b = 0; b < truth.skeleton.openings.size(); ++b)
+      if (truth.skeleton.openings[b] == o.name) {
+        g.branches.push_back(truth.skeleton.branches[b]);
+        found = true;
+      }
+    if (!found) throw std::invalid_argument("no skeleton branch for opening '" + o.name + "'");
+  }
+  return Garment<double>(g, p);
+}
+
+/// Tracker settings for the simulated camera (camera pose, intrinsics, table plane).
+inline perception::TrackerSettings<double> tracker_settings(const sim::Camera<double>& cam) {
+  perception::TrackerSettings<double> s;
+  s.intrinsics = {cam.intrinsics.fx, cam.intrinsics.fy, cam.intrinsics.cx, cam.intrinsics.cy};
+  s.camera_rotation = cam.rotation;
+  s.camera_translation = cam.translation;
+  s.edges.use_table = true;
+  s.edges.table.normal = cam.rotation.transpose() * Vec3<double>::UnitZ();
+  s.edges.table.point = cam.to_camera(Vec3<double>::Zero());
+  s.edges.threads = 2;
+  return s;
+}
+
+/// Metrics of one opening in one frame.
+struct OpeningMetrics {
+  double error_mm = 0;       ///< boundary error (mean of the two directed mean distances)
+  double s = 0, s_true = 0;  ///< relative opening size (Eq. 26) of model and truth
+  double writhe = 0;         ///< writhe of the model polygon
+  bool occluded = false;     ///< not moved by vision this frame
+  bool injected = false;     ///< an occluder was placed in front of it this frame
+  int edge_points = 0;       ///< edge points used
+};
+
+/// Metrics of one frame.
+struct FrameMetrics {
+  int frame = 0;                         ///< frame index
+  std::vector<OpeningMetrics> openings;  ///< per opening
+  double ms = 0;                         ///< tracker time of this frame
+  double violation = 0;                  ///< constraint violation after the solve
+};
+
+/// Summary of a run.
+struct TrackSummary {
+  double error_mean = 0, error_max = 0, s_error_mean = 0, ms_per_frame = 0;
+  int lost_openings = 0;
+  double entangled_fraction = 0;
+  int recovery_frames_max = 0;
+  int frames = 0;
+};
+
+/// @brief Occluder schedule of `--occlusion f`: in every block of 10 frames, the first
+/// round(10 f) frames (from frame 10 on) are occluded.
+inline bool occluded_frame(int frame, double fraction) {
+  if (fraction <= 0 || frame < 10) return false;
+  const int per_block = int(std::lround(10 * fraction));
+  return frame % 10 < per_block;
+}
+
+/// @brief Places a flat occluder 0.25 m in front of the cloud over the image region of
+/// opening `loop_image` (a hand crossing the view rays of the opening's points).
+inline void inject_occluder(io::PointCloud<double>& cloud,
+                            const Eigen::Matrix<double, 2, Eigen::Dynamic>& loop_image,
+                            const Points3<double>& loop_camera, const sim::Camera<double>& cam) {
+  const double umin = loop_image.row(0).minCoeff() - 8, umax = loop_image.row(0).maxCoeff() + 8;
+  const double vmin = loop_image.row(1).minCoeff() - 8, vmax = loop_image.row(1).maxCoeff() + 8;
+  const double z = std::max(0.3, loop_camera.row(2).minCoeff() - 0.25);
+  for (int v = std::max(0, int(vmin)); v < std::min(int(cloud.height), int(vmax) + 1); ++v)
+    for (int u = std::max(0, int(umin)); u < std::min(int(cloud.width), int(umax) + 1); ++u) {
+      const double x = (u - cam.intrinsics.cx) * z / cam.intrinsics.fx;
+      const double y = (v - cam.intrinsics.cy) * z / cam.intrinsics.fy;
+      cloud.xyz.col(Index(v) * cloud.width + u) << x, y, z;
+    }
+}
+
+/// Called after each frame with the frame's metrics, the garment and the truth.
+using FrameCallback = std::function<void(const FrameMetrics&, const Garment<double>&,
+                                         const sim::FrameTruth<double>&)>;
+
+/// @brief Runs a simulated tracking session and returns per-frame metrics and the summary.
+inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetrics>& metrics,
+                                 const FrameCallback& on_frame = {}) {
+  sim::ScenarioOptions<double> so;
+  so.noise.enabled = opt.noise;
+  so.show_hand = opt.show_hand;
+  sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, so);
+  auto frame = scenario.render();
+  auto garment = garment_from_truth(frame.truth, garment_parameters(opt.config), opt.points);
+  auto settings = tracker_settings(scenario.camera());
+  if (opt.tune) opt.tune(settings);
+  perception::Tracker<double> tracker(settings);
+  const std::size_t n_open = frame.truth.openings.size();
+  metrics.clear();
+  TrackSummary sum;
+  double err_sum = 0, s_err_sum = 0, ms_sum = 0;
+  int samples = 0, entangled = 0;
+  std::vector<int> occlusion_end(n_open, -1);  // frame the last injected occlusion ended
+  std::vector<bool> was_occluded(n_open, false), recovered(n_open, true);
+  std::vector<double> tail_error(n_open, 0.0);
+  std::vector<int> tail_count(n_open, 0);
+  for (int f = 1; f <= opt.frames; ++f) {
+    frame = scenario.step();
+    const bool occl = occluded_frame(f, opt.occlusion);
+    // the occluder covers the entry opening (the one the robot's arm would cross)
+    std::size_t target = 0;
+    for (std::size_t k = 0; k < n_open; ++k)
+      if (frame.truth.openings[k].entry) target = k;
+    if (occl)
+      inject_occluder(frame.cloud, frame.truth.openings[target].loop_image,
+                      frame.truth.openings[target].loop_camera, scenario.camera());
+    const auto cloud = perception::OrganizedCloud<double>::from_packed(
+        frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
+    const auto& d = tracker.track(garment, cloud);
+    FrameMetrics fm;
+    fm.frame = f;
+    fm.ms = d.ms_total;
+    fm.violation = d.constraint_violation;
+    for (std::size_t k = 0; k < n_open; ++k) {
+      OpeningMetrics om;
+      const auto P = garment.opening_points(Index(k));
+      const auto& truth = frame.truth.openings[k];
+      om.error_mm = 1000.0 * perception::boundary_error(P, truth.loop_table);
+      om.s = relative_opening_size(P);
+      om.s_true = relative_opening_size(truth.loop_table);
+      om.writhe = writhe(P);
+      om.occluded = d.openings[k].occluded;
+      om.injected = occl && k == target;
+      om.edge_points = d.openings[k].edge_points;
+      err_sum += om.error_mm;
+      s_err_sum += std::abs(om.s - om.s_true);
+      sum.error_max = std::max(sum.error_max, om.error_mm);
+      entangled += std::abs(om.writhe) > 0.5 ? 1 : 0;
+      ++samples;
+      // recovery after an injected occlusion: frames until the error is below 5 mm again
+      if (om.injected) {
+        was_occluded[k] = true;
+        recovered[k] = false;
+      } else if (was_occluded[k]) {
+        was_occluded[k] = false;
+        occlusion_end[k] = f;
+      }
+      if (!recovered[k] && !om.injected && occlusion_end[k] >= 0 && om.error_mm < 5.0) {
+        recovered[k] = true;
+        sum.recovery_frames_max = std::max(sum.recovery_frames_max, f - occlusion_end[k]);
+      }
+      if (f > opt.frames - 10) {
+        tail_error[k] += om.error_mm;
+        ++tail_count[k];
+      }
+      fm.openings.push_back(om);
+    }
+    ms_sum += d.ms_total;
+    metrics.push_back(fm);
+    if (on_frame) on_frame(fm, garment, frame.truth);
+  }
+  for (std::size_t k = 0; k < n_open; ++k) {
+    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm, or it
+    // never got back under 5 mm after an occlusion
+    if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > 20.0)
+      ++sum.lost_openings;
+    else if (!recovered[k])
+      sum.recovery_frames_max = std::max(sum.recovery_frames_max, 999);
+  }
+  sum.frames = opt.frames;
+  sum.error_mean = samples ? err_sum / samples : 0;
+  sum.s_error_mean = samples ? s_err_sum / samples : 0;
+  sum.ms_per_frame = opt.frames ? ms_sum / opt.frames : 0;
+  sum.entangled_fraction = samples ? double(entangled) / samples : 0;
+  return sum;
+}
+
+/// JSON of a run: options, per-frame metrics and the summary.
+inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMetrics>& metrics,
+                              const TrackSummary& s, const std::vector<std::string>& names) {
+  io::Json frames = io::Json::array();
+  for (const auto& fm : metrics) {
+    io::Json ops = io::Json::array();
+    for (std::size_t k = 0; k < fm.openings.size(); ++k) {
+      const auto& o = fm.openings[k];
+      ops.push_back(io::Json::object({{"name", k < names.size() ? names[k] : std::string()},
+                                      {"boundary_error_mm", o.error_mm},
+                                      {"s", o.s},
+                                      {"s_true", o.s_true},
+                                      {"writhe", o.writhe},
+                                      {"occluded", o.occluded},
+                                      {"occluder", o.injected},
+                                      {"edge_points", o.edge_points}}));
+    }
+    frames.push_back(io::Json::object({{"frame", fm.frame},
+                                       {"ms", fm.ms},
+                                       {"constraint_violation", fm.violation},
+                                       {"openings", ops}}));
+  }
+  io::Json summary = io::Json::object({{"boundary_error_mm_mean", s.error_mean},
+                                       {"boundary_error_mm_max", s.error_max},
+                                       {"s_error_mean", s.s_error_mean},
+                                       {"lost_openings", s.lost_openings},
+                                       {"ms_per_frame", s.ms_per_frame},
+                                       {"entangled_fraction", s.entangled_fraction},
+                                       {"frames", s.frames}});
+  if (opt.occlusion > 0) summary.set("recovery_frames_max", s.recovery_frames_max);
+  return io::Json::object({{"garment", opt.category},
+                           {"scenario", opt.scenario},
+                           {"seed", double(opt.seed)},
+                           {"config", opt.config},
+                           {"occlusion", opt.occlusion},
+                           {"frames", frames},
+                           {"summary", summary}});
+}
+
+}  // namespace abcm::cli
