@@ -218,7 +218,11 @@ TEST_CASE("a rigid motion of all openings moves the skeleton rigidly", "[skeleto
 
 TEST_CASE("moving one opening drags its branch end and bends the branch within tolerance",
           "[skeleton][garment]") {
-  const abcm::GarmentParameters<double> p;  // defaults: 10 % stretch, 30 deg bending, 0.35 rad
+  // Defaults: 10 % stretch, 30 deg bending, 0.35 rad; with and without skeleton prediction.
+  const bool predict = GENERATE(true, false);
+  INFO((predict ? "predicted" : "projected"));
+  abcm::GarmentParameters<double> p;
+  p.predict_skeleton = predict;
   auto g = abcm::make_garment<double>(GarmentCategory::Pants, p);
   pin_openings(g);
   const Index leg = g.find_opening("left_leg");
