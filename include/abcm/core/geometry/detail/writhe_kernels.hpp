@@ -140,6 +140,41 @@ inline WritheWorkspace& writhe_workspace() {
 /// Pair terms of row i (segments j = j0 .. jmax) into wr, wi (portable build).
 ABCM_DETAIL_WRITHE_ROW_FUNCTION(, writhe_row_terms)
 
+// Multiplies the pair terms wr + i wi, j = j0 .. end - 1 (end - j0 a multiple of 4),
+// into four running complex products zr + i zi, counting branch-cut crossings: a
+// factor with positive argument (< pi) that takes a product from the upper to the
+// lower half plane crossed the negative real axis (+2 pi), and conversely.
+#define ABCM_DETAIL_WRITHE_PRODUCT_FUNCTION(ATTRIBUTES, NAME)                                     \
+  ATTRIBUTES inline void NAME(const double* __restrict wr, const double* __restrict wi, Index j0, \
+                              Index end, double* __restrict zr, double* __restrict zi,            \
+                              double* __restrict wraps) {                                         \
+    double r0 = zr[0], r1 = zr[1], r2 = zr[2], r3 = zr[3];                                        \
+    double i0 = zi[0], i1 = zi[1], i2 = zi[2], i3 = zi[3];                                        \
+    double c0 = wraps[0], c1 = wraps[1], c2 = wraps[2], c3 = wraps[3];                            \
+    for (Index j = j0; j < end; j += 4) {                                                         \
+      ABCM_DETAIL_WRITHE_LANE(0)                                                                  \
+      ABCM_DETAIL_WRITHE_LANE(1)                                                                  \
+      ABCM_DETAIL_WRITHE_LANE(2)                                                                  \
+      ABCM_DETAIL_WRITHE_LANE(3)                                                                  \
+    }                                                                                             \
+    zr[0] = r0, zr[1] = r1, zr[2] = r2, zr[3] = r3;                                               \
+    zi[0] = i0, zi[1] = i1, zi[2] = i2, zi[3] = i3;                                               \
+    wraps[0] = c0, wraps[1] = c1, wraps[2] = c2, wraps[3] = c3;                                   \
+  }
+#define ABCM_DETAIL_WRITHE_LANE(L)                            \
+  {                                                           \
+    const double br = wr[j + L], bi = wi[j + L];              \
+    const double nr = r##L * br - i##L * bi;                  \
+    const double ni = r##L * bi + i##L * br;                  \
+    c##L += double((i##L >= 0.0) & (ni < 0.0) & (bi > 0.0)) - \
+            double((i##L < 0.0) & (ni >= 0.0) & (bi < 0.0));  \
+    r##L = nr;                                                \
+    i##L = ni;                                                \
+  }
+
+/// The row's factors into the running products (portable build).
+ABCM_DETAIL_WRITHE_PRODUCT_FUNCTION(, writhe_row_product)
+
 /// d[k] = sqrt(s[k]) for k < count (Eigen's vectorised sqrt: no errno check).
 inline void sqrt_row(const double* s, double* d, Index count) {
   Eigen::Map<Eigen::ArrayXd>(d, count) = Eigen::Map<const Eigen::ArrayXd>(s, count).sqrt();
@@ -150,6 +185,8 @@ inline void sqrt_row(const double* s, double* d, Index count) {
 #define ABCM_DETAIL_WRITHE_AVX2_DISPATCH 1
 /// writhe_row_terms() compiled for AVX2 + FMA (chosen at run time when the CPU has them).
 ABCM_DETAIL_WRITHE_ROW_FUNCTION(__attribute__((target("avx2,fma"))), writhe_row_terms_avx2)
+/// writhe_row_product() compiled for AVX2 + FMA.
+ABCM_DETAIL_WRITHE_PRODUCT_FUNCTION(__attribute__((target("avx2,fma"))), writhe_row_product_avx2)
 /// sqrt_row() with 256-bit vectors.
 __attribute__((target("avx2,fma"))) inline void sqrt_row_avx2(const double* s, double* d,
                                                               Index count) {
@@ -241,20 +278,12 @@ inline double writhe_half_angle_sum(const double* x, const double* y, const doub
       wr[j] = 1.0;
       wi[j] = 0.0;
     }
-    // Multiply the row into the running products, counting branch-cut crossings:
-    // a factor with positive argument (< pi) that takes a product from the upper to
-    // the lower half plane crossed the negative real axis (+2 pi), and conversely.
-    for (Index j = j0; j < end; j += kLanes) {
-      for (Index l = 0; l < kLanes; ++l) {
-        const double br = wr[j + l], bi = wi[j + l];
-        const double nr = zr[l] * br - zi[l] * bi;
-        const double ni = zr[l] * bi + zi[l] * br;
-        const bool up = zi[l] >= 0.0, nup = ni >= 0.0;
-        wraps[l] += double(up & !nup & (bi > 0.0)) - double(!up & nup & (bi < 0.0));
-        zr[l] = nr;
-        zi[l] = ni;
-      }
-    }
+#ifdef ABCM_DETAIL_WRITHE_AVX2_DISPATCH
+    if (avx2)
+      writhe_row_product_avx2(wr, wi, j0, end, zr, zi, wraps);
+    else
+#endif
+      writhe_row_product(wr, wi, j0, end, zr, zi, wraps);
     for (Index l = 0; l < kLanes; ++l) {  // keep the products near unit size
       const double s = std::abs(zr[l]) + std::abs(zi[l]);
       const double inv = 1.0 / (s + std::numeric_limits<double>::min());
