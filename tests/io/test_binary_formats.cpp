@@ -674,9 +674,9 @@ TEST_CASE("pcd: the header follows PCL's layout", "[io][pcd]") {
   CHECK(b.size() == text.find("DATA binary\n") + 12 + 4 * 16);
   const Bytes a = abcm::io::encode_pcd(c, abcm::io::PcdEncoding::ascii);
   const std::string at(a.begin(), a.end());
-  CHECK(at.find("TYPE F F F U\n") != std::string::npos);        // rgb as an integer, like PCL
-  CHECK(at.find("\n0 0 0 4278190080\n") == std::string::npos);  // rgb carries no alpha
-  CHECK(at.find("\n0 0 0 0\n") != std::string::npos);
+  CHECK(at.find("TYPE F F F U\n") != std::string::npos);  // rgb as an integer, like PCL
+  // Opaque black: alpha in the top byte, as PCL writes PointXYZRGB.
+  CHECK(at.find("\n0 0 0 4278190080\n") != std::string::npos);
   const abcm::io::PcdHeader h = abcm::io::decode_pcd_header(b.data(), b.size());
   CHECK(h.fields.size() == 4);
   CHECK(h.point_size() == 16);

@@ -4,7 +4,7 @@
 /// `binary_compressed` (LZF), read and write.
 ///
 /// Reading accepts any field list: `x y z` are required (any numeric type, count 1),
-/// colour is taken from a `rgb` (F 4 or U 4, packed 0x00RRGGBB) or `rgba` (U 4,
+/// colour is taken from a `rgb` (F 4 or U 4, packed 0xXXRRGGBB, alpha read as 255) or `rgba` (U 4,
 /// 0xAARRGGBB) field, every other field (normals, curvature, padding `_`) is
 /// skipped. Writing produces `x y z` (F 4, or F 8 on request) and, with colour,
 /// `rgb` (F 4, as PCL's `PointXYZRGB`) or `rgba` (U 4, as `PointXYZRGBA`), in PCL's
@@ -75,7 +75,7 @@ struct PcdHeader {
 
 /// Which colour field the PCD writer uses.
 enum class PcdColourField {
-  rgb,  ///< `rgb`, F 4 holding 0x00RRGGBB bits (PCL PointXYZRGB); alpha is not stored
+  rgb,  ///< `rgb`, F 4 holding 0xAARRGGBB bits, as PCL >= 1.8 writes `PointXYZRGB`
   rgba  ///< `rgba`, U 4 holding 0xAARRGGBB (PCL PointXYZRGBA)
 };
 
@@ -558,8 +558,8 @@ std::vector<std::uint8_t> encode_pcd(const PointCloud<Scalar>& cloud,
                                             : "binary_compressed\n";
   auto colour_word = [&](std::size_t i) {
     const std::uint8_t* c = &cloud.rgba[4 * i];
-    return (rgba_field ? std::uint32_t(c[3]) << 24 : 0u) | (std::uint32_t(c[0]) << 16) |
-           (std::uint32_t(c[1]) << 8) | std::uint32_t(c[2]);
+    return (std::uint32_t(c[3]) << 24) | (std::uint32_t(c[0]) << 16) | (std::uint32_t(c[1]) << 8) |
+           std::uint32_t(c[2]);
   };
 
   std::vector<std::uint8_t> out(head.begin(), head.end());
