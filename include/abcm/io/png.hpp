@@ -46,6 +46,7 @@ struct Image {
   /// width * height * channels samples.
   std::vector<T> data;
 
+  /// An empty image.
   Image() = default;
   /// @brief An image filled with `fill`.
   Image(Index w, Index h, int c, T fill = T(0))

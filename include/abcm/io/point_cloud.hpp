@@ -42,6 +42,7 @@ struct PointCloud {
   /// Sensor pose of PCD files: translation tx ty tz, then quaternion qw qx qy qz.
   std::array<double, 7> viewpoint = {0, 0, 0, 1, 0, 0, 0};
 
+  /// An empty cloud.
   PointCloud() = default;
   /// @brief A `w x h` cloud of missing (NaN) points, with black opaque colour if `colour`.
   PointCloud(Index w, Index h, bool colour = false) : width(w), height(h), xyz(3, w * h) {
