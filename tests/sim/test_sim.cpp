@@ -474,3 +474,32 @@ TEST_CASE("scenarios are deterministic from the seed", "[sim][scenario]") {
   CHECK_THROWS_AS(Scenario<double>("pants", "juggle", 1, opt), std::invalid_argument);
   CHECK_THROWS_AS(Scenario<double>("hat", "flat", 1, opt), io::IoError);
 }
+
+TEST_CASE("single precision scenario and JSON documents of camera and ground truth", "[sim][io]") {
+  ScenarioOptions<float> opt;
+  opt.template_dir = template_dir();
+  opt.noise.enabled = false;
+  Scenario<float> s("leg_warmer", "lift", 4, opt);
+  for (int i = 0; i < 40; ++i)
+    s.advance();
+  Frame<float> f;
+  s.render(f);
+  REQUIRE(f.truth.grasped);
+  REQUIRE(f.cloud.width == 640);
+  REQUIRE(f.cloud.height == 480);
+  CHECK(f.cloud.has_colour());
+  const io::Json cam = io::parse_json(camera_to_json(s.camera(), &opt.noise).dump(2));
+  CHECK(cam.at("intrinsics").at("fx").as_number() == Approx(525.0));
+  const auto r = io::json_to_matrix<double>(cam.at("camera_to_table").at("rotation"), 3, 3);
+  CHECK(r.isApprox(s.camera().rotation.cast<double>(), 1e-6));
+  const io::Json gt = io::parse_json(frame_truth_to_json(f.truth).dump());
+  CHECK(gt.at("frame").as_int() == 40);
+  CHECK(gt.at("grasped").as_bool());
+  const auto& o = gt.at("openings").at(0);
+  CHECK(o.at("name").as_string() == s.garment_template().openings[0].name);
+  CHECK(o.at("image_segment").is_null());  // lifted: no flat segment
+  const auto loop = io::json_to_matrix<double>(o.at("loop_camera"), 3, -1);
+  CHECK(loop.isApprox(f.truth.openings[0].loop_camera.cast<double>(), 1e-6));
+  CHECK(o.at("visible").size() == std::size_t(loop.cols()));
+  CHECK(gt.at("skeleton").at("branches").size() == f.truth.skeleton.branches.size());
+}
