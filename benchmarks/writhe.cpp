@@ -71,3 +71,23 @@ void BM_WritheCwf(benchmark::State& state) {
 BENCHMARK(BM_WritheCwf)->Arg(32)->Arg(256);
 
 }  // namespace
+
+namespace {
+
+// Exact writhe of a moving chain with WritheTracker (O(N) per update, exact
+// O(N^2) resync every 16 updates): the amortised cost per frame.
+void BM_WritheTracked(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto P = torus_knot(n);
+  abcm::WritheTracker<double> tracker(16);
+  double sign = 1e-6;
+  for (auto _ : state) {
+    P(2, 0) += sign;  // a small motion
+    sign = -sign;
+    benchmark::DoNotOptimize(tracker.update(P));
+  }
+  set_pairs(state, n);
+}
+BENCHMARK(BM_WritheTracked)->RangeMultiplier(4)->Range(16, 1024);
+
+}  // namespace

@@ -429,3 +429,25 @@ TEST_CASE("degenerate input: repeated points, near-coplanar pairs, self-intersec
     CHECK(abcm::writhe_with_status(P.leftCols(3)).status == abcm::WritheStatus::TooFewPoints);
   }
 }
+
+TEST_CASE("WritheTracker: exact O(N) updates between resyncs", "[writhe][tracker]") {
+  Points3<double> P = perturbed(sample(torus_knot(2, 3), 40), 0.05, 21u);
+  abcm::WritheTracker<double> tracker(25);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  int local_updates = 0;
+  for (int step = 0; step < 120; ++step) {
+    for (Index k = 0; k < P.size(); ++k)
+      P.data()[k] += u(rng);
+    const double tracked = tracker.update(P);
+    if (!tracker.resynced()) ++local_updates;
+    CHECK(std::abs(tracked - abcm::writhe(P)) < 1e-10);
+  }
+  CHECK(local_updates > 100);
+  // A strand passage is invisible locally: after a jump, invalidate() resyncs.
+  Points3<double> mirrored = P;
+  mirrored.row(2) *= -1.0;
+  tracker.invalidate();
+  CHECK(std::abs(tracker.update(mirrored) + abcm::writhe(P)) < 1e-10);
+  CHECK(tracker.resynced());
+}

@@ -414,6 +414,54 @@ ScalarOf<Derived> writhe_mod2(const Eigen::MatrixBase<Derived>& P) {
   return S(w);
 }
 
+/// @brief Exact writhe of a moving chain in O(N) per update: Fuller's local part
+/// (writhe_mod2()) plus an even integer carried over from the previous value,
+/// with an exact O(N^2) writhe() every `resync_interval` updates.
+///
+/// Between resyncs the value is the representative of writhe_mod2() + 2m
+/// closest to the previous value, which is the exact writhe as long as the chain
+/// moves continuously (|change| < 1 per update) and does not pass through
+/// itself; a strand passage (which changes Wr by 2 and is invisible to any local
+/// formula) is corrected at the next resync. Keep the minimum-distance guard on,
+/// or call invalidate() after a jump. For one chain; not thread-safe.
+template <class Scalar>
+class WritheTracker {
+ public:
+  /// @param resync_interval exact O(N^2) evaluation every this many updates (>= 1).
+  explicit WritheTracker(int resync_interval = 16)
+      : interval_(resync_interval < 1 ? 1 : resync_interval) {}
+
+  /// Writhe of P (same chain, moved since the last call).
+  template <class Derived>
+  Scalar update(const Eigen::MatrixBase<Derived>& P) {
+    if (!valid_ || ++since_ >= interval_) {
+      value_ = writhe(P);
+      since_ = 0;
+      valid_ = true;
+      resynced_ = true;
+      return value_;
+    }
+    const Scalar w = writhe_mod2(P);
+    using std::round;
+    value_ = w + Scalar(2) * round((value_ - w) / Scalar(2));
+    resynced_ = false;
+    return value_;
+  }
+  /// Forces an exact evaluation at the next update().
+  void invalidate() { valid_ = false; }
+  /// The last value returned by update().
+  Scalar value() const { return value_; }
+  /// True when the last update() was an exact O(N^2) evaluation.
+  bool resynced() const { return resynced_; }
+
+ private:
+  int interval_;
+  int since_ = 0;
+  bool valid_ = false;
+  bool resynced_ = false;
+  Scalar value_ = Scalar(0);
+};
+
 /// @brief writhe() and writhe_gradient() together; returns the writhe.
 template <class Derived, class DerivedG>
 ScalarOf<Derived> writhe_and_gradient(const Eigen::MatrixBase<Derived>& P,
