@@ -414,3 +414,24 @@ TEST_CASE("the examples of docs/garments.md work as written", "[skeleton][garmen
   const abcm::DressingPath<double> to_leg = abcm::dressing_path(pants, leg);
   CHECK(to_leg.length() > 0.5);
 }
+
+TEST_CASE("garment solves stay finite and bounded under large random perturbations",
+          "[skeleton][garment]") {
+  for (GarmentCategory c : abcm::all_garment_categories())
+    for (double amplitude : {0.01, 0.05, 0.2})
+      for (bool predict : {true, false}) {
+        INFO(abcm::garment_category_name(c) << " +-" << amplitude << " m, predict " << predict);
+        abcm::GarmentParameters<double> p;
+        p.predict_skeleton = predict;
+        auto g = abcm::make_garment<double>(c, p);
+        const double before = g.store().positions().colwise().norm().maxCoeff();
+        g.store().positions() = abcm::test::perturbed<double>(g.store().positions(), amplitude, 3u);
+        abcm::SolverSettings<double> s;
+        s.iterations = 100;
+        const auto stats = g.solve(s);
+        CHECK(g.store().positions().allFinite());
+        CHECK(std::isfinite(stats.max_violation_after));
+        CHECK(g.store().positions().colwise().norm().maxCoeff() < before + 2.0 * amplitude + 0.1);
+        if (amplitude <= 0.01) CHECK(stats.max_violation_after < stats.max_violation_before);
+      }
+}
