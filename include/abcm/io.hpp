@@ -13,3 +13,4 @@
 #include "io/pcd.hpp"
 #include "io/ply.hpp"
 #include "io/svg.hpp"
+#include "io/yaml.hpp"

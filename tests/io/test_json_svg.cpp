@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Tests of the text formats of abcm::io: JSON (parser, writer, positions, errors) and SVG.
+// Tests of the text formats of abcm::io: JSON (parser, writer, positions, errors), the YAML
+// subset, and SVG.
 #include <abcm/io/json.hpp>
 #include <abcm/io/svg.hpp>
+#include <abcm/io/yaml.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -448,4 +451,156 @@ TEST_CASE("svg: line plots with nice ticks, gaps, reference lines and a legend",
   odd.x = {1, 2};
   odd.y = {1};
   CHECK_THROWS_AS(abcm::io::line_plot({odd}), std::invalid_argument);
+}
+
+// ===========================================================================
+// YAML subset
+// ===========================================================================
+TEST_CASE("yaml: the annotation subset parses into Json", "[io][yaml]") {
+  const std::string doc =
+      "---\n"
+      "# a comment\n"
+      "path_c: cloC00023.png   # trailing comment\n"
+      "type: pants\n"
+      "count: 7\n"
+      "ratio: -0.25e1\n"
+      "flags: [true, False, ~, null, 'it''s', \"a\\tb # not a comment\"]\n"
+      "empty:\n"
+      "moves: []\n"
+      "node_names:\n"
+      "- [left-leg-outer]\n"
+      "-   [crotch]\n"
+      "poly_c:\n"
+      "  - [788.92, 65.95]\n"
+      "  - [1.5e2, -3]\n"
+      "nested:\n"
+      "  inner:\n"
+      "    deep: 1\n"
+      "  list:\n"
+      "    - name: waist\n"
+      "      size: 0.5\n"
+      "    - name: leg\n"
+      "      points: {u: 1, v: [2, 3]}\n"
+      "    -\n"
+      "      - 1\n"
+      "      - 2\n"
+      "    - - 3\n"
+      "      - 4\n"
+      "\"quoted key\": 'x: y'\n"
+      "url: http://example.org/a#b\n"
+      "version: 1.2.3\n"
+      "...\n"
+      "ignored: after the end\n";
+  const Json y = abcm::io::parse_yaml(doc, "ann.yaml");
+  CHECK(y.at("path_c").as_string() == "cloC00023.png");
+  CHECK(y.at("type").as_string() == "pants");
+  CHECK(y.at("count").as_int() == 7);
+  CHECK(y.at("ratio").as_number() == -2.5);
+  const Json& f = y.at("flags");
+  REQUIRE(f.size() == 6);
+  CHECK(f.at(0).as_bool());
+  CHECK_FALSE(f.at(1).as_bool());
+  CHECK(f.at(2).is_null());
+  CHECK(f.at(3).is_null());
+  CHECK(f.at(4).as_string() == "it's");
+  CHECK(f.at(5).as_string() == "a\tb # not a comment");
+  CHECK(y.at("empty").is_null());
+  CHECK(y.at("moves").is_array());
+  CHECK(y.at("moves").size() == 0);
+  REQUIRE(y.at("node_names").size() == 2);
+  CHECK(y.at("node_names").at(1).at(0).as_string() == "crotch");
+  const auto poly = abcm::io::json_to_matrix<double>(y.at("poly_c"), 2, 2);
+  CHECK(poly(0, 0) == 788.92);
+  CHECK(poly(1, 0) == 150.0);
+  CHECK(poly(1, 1) == -3.0);
+  CHECK(y.at("nested").at("inner").at("deep").as_int() == 1);
+  const Json& list = y.at("nested").at("list");
+  REQUIRE(list.size() == 4);
+  CHECK(list.at(0).at("name").as_string() == "waist");
+  CHECK(list.at(0).at("size").as_number() == 0.5);
+  CHECK(list.at(1).at("points").at("v").at(1).as_number() == 3.0);
+  CHECK(list.at(2).at(1).as_number() == 2.0);
+  CHECK(list.at(3).at(0).as_number() == 3.0);
+  CHECK(list.at(3).at(1).as_number() == 4.0);
+  CHECK(y.at("quoted key").as_string() == "x: y");
+  CHECK(y.at("url").as_string() == "http://example.org/a#b");
+  CHECK(y.at("version").as_string() == "1.2.3");
+  CHECK_FALSE(y.contains("ignored"));
+  // Keys keep the document order; values know where they are.
+  CHECK(y.as_object().front().first == "path_c");
+  CHECK(y.at("type").line() == 4);
+  CHECK(y.at("type").column() == 7);
+  CHECK_THROWS_WITH(y.at("type").as_number(),
+                    "abcm::io: ann.yaml:4:7: expected a number, got a string");
+  CHECK(abcm::io::parse_yaml("").is_null());
+  CHECK(abcm::io::parse_yaml("# only a comment\n\n").is_null());
+  CHECK(abcm::io::parse_yaml("- 1\n- x\n").at(1).as_string() == "x");
+}
+
+TEST_CASE("yaml: the real CloPeMa annotation", "[io][yaml][data]") {
+  const char* env = std::getenv("ABCM_DATA_DIR");
+  const std::string path =
+      std::string(env && *env ? env : ABCM_TEST_DATA_DIR) + "/clopema/cloA00023.yaml";
+  if (!std::filesystem::exists(path)) {
+    WARN(path << " is absent: skipping");
+    return;
+  }
+  const Json a = abcm::io::read_yaml(path);
+  CHECK(a.at("type").as_string() == "pants");
+  CHECK(a.at("shape").as_string() == "flat");
+  CHECK(a.at("path_c").as_string() == "cloC00023.png");
+  const Json& names = a.at("node_names");
+  REQUIRE(names.size() == 7);
+  CHECK(names.at(0).at(0).as_string() == "left-leg-outer");
+  CHECK(names.at(6).at(0).as_string() == "top-left");
+  const auto poly = abcm::io::json_to_matrix<double>(a.at("poly_c"), 7, 2);
+  // Landmarks lie inside the 1280 x 1024 colour image.
+  CHECK(poly.col(0).minCoeff() > 0.0);
+  CHECK(poly.col(0).maxCoeff() < 1280.0);
+  CHECK(poly.col(1).minCoeff() > 0.0);
+  CHECK(poly.col(1).maxCoeff() < 1024.0);
+  CHECK(a.at("moves").size() == 0);
+}
+
+TEST_CASE("yaml: unsupported or malformed documents give line, column and problem", "[io][yaml]") {
+  struct Case {
+    std::string text;
+    int line, column;
+    std::string problem;
+  };
+  const std::vector<Case> cases = {
+      {"a: 1\n\tb: 2\n", 2, 1, "tab in indentation"},
+      {"a: 1\n  b: 2\n", 2, 3, "multi-line plain scalars are not supported"},
+      {"a:\n    b: 1\n  c: 2\n", 3, 3, "unexpected indentation"},
+      {"a: 1\nb\n", 2, 1, "expected 'key: value'"},
+      {"a: 1\na: 2\n", 2, 1, "duplicate key \"a\""},
+      {"a: &x 1\n", 1, 4, "anchors and aliases are not supported"},
+      {"a: *x\n", 1, 4, "anchors and aliases"},
+      {"a: !!str 1\n", 1, 4, "tags are not supported"},
+      {"a: |\n  text\n", 1, 4, "block scalars"},
+      {"a: [1, 2\n", 1, 4, "unterminated flow sequence"},
+      {"a: {b 1}\n", 1, 8, "expected ':' in a flow mapping"},
+      {"a: [1, [2}\n", 1, 10, "expected ',' or ']'"},
+      {"a: [1] x\n", 1, 8, "unexpected text after the value"},
+      {"a: 'open\n", 1, 9, "unterminated quoted string"},
+      {"a: \"\\q\"\n", 1, 5, "unsupported escape '\\q'"},
+      {"- 1\nb: 2\n", 2, 1, "expected a sequence item"},
+      {"a: 1\n- 2\n", 2, 1, "a sequence item where a mapping key was expected"},
+      {"---\na: 1\n---\nb: 2\n", 3, 1, "several YAML documents"},
+      {"%YAML 1.2\n---\na: 1\n", 1, 1, "directives are not supported"},
+      {"a: 1\x01\n", 1, 1, "control character"},
+  };
+  for (const Case& c : cases) {
+    INFO("document: " << c.text);
+    try {
+      abcm::io::parse_yaml(c.text, "bad.yaml");
+      FAIL("no error");
+    } catch (const JsonError& e) {
+      CHECK(e.line() == c.line);
+      CHECK(e.column() == c.column);
+      CHECK_THAT(e.problem(), Catch::Contains(c.problem));
+      CHECK_THAT(std::string(e.what()), Catch::StartsWith("abcm::io: bad.yaml:"));
+    }
+  }
+  CHECK_THROWS_WITH(abcm::io::read_yaml("/nonexistent/a.yaml"), Catch::Contains("cannot open"));
 }

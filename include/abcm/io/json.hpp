@@ -273,6 +273,7 @@ class Json {
 
  private:
   friend class JsonParser;
+  friend class YamlParser;
 
   template <class T>
   const T& get(Type t) const {
