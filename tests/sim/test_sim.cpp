@@ -503,3 +503,36 @@ TEST_CASE("single precision scenario and JSON documents of camera and ground tru
   CHECK(o.at("visible").size() == std::size_t(loop.cols()));
   CHECK(gt.at("skeleton").at("branches").size() == f.truth.skeleton.branches.size());
 }
+
+TEST_CASE("an arm crossing the view occludes the openings", "[sim][occluder]") {
+  ScenarioOptions<double> opt;
+  opt.template_dir = template_dir();
+  opt.noise.enabled = false;
+  opt.crossing_arm = true;
+  Scenario<double> s("pants", "flat", 1, opt);
+  int hidden_frames = 0, hand_frames = 0;
+  Frame<double> f;
+  for (int i = 0; i < 120; ++i) {
+    s.advance();
+    if (i % 10 != 0) continue;
+    s.render(f);
+    bool hand = false;
+    for (auto l : f.label.data)
+      hand = hand || l == kLabelHand;
+    hand_frames += hand;
+    bool hidden = false;
+    for (const auto& o : f.truth.openings)
+      for (std::size_t k = 0; k < o.visible.size(); ++k) {
+        const double u = o.loop_image(0, Index(k)), v = o.loop_image(1, Index(k));
+        if (u < 0 || v < 0 || u > 639 || v > 479) continue;
+        if (!o.visible[k]) {
+          hidden = true;
+          // a hidden loop point is covered by the hand in the label image
+          CHECK(has_label_near(f.label, u, v, 1, kLabelHand, true));
+        }
+      }
+    hidden_frames += hidden;
+  }
+  CHECK(hand_frames >= 6);
+  CHECK(hidden_frames >= 1);
+}

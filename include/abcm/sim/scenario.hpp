@@ -508,4 +508,9 @@ class Scenario {
   std::vector<std::uint8_t> scratch_;
 };
 
+/// Double-precision scenario.
+using Scenariod = Scenario<double>;
+/// Single-precision scenario.
+using Scenariof = Scenario<float>;
+
 }  // namespace abcm::sim
