@@ -5,6 +5,7 @@
 
 #include <abcm/perception.hpp>
 
+#include "../examples/cli/track_session.hpp"
 #include "../tests/perception/synthetic.hpp"
 
 namespace ap = abcm::perception;
@@ -31,5 +32,102 @@ void BM_EdgesFullFrame(benchmark::State& state) {
   state.counters["edges"] = double(det.edge_count());
 }
 BENCHMARK(BM_EdgesFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A pants frame of the simulated lift (frame 20, Kinect noise) and the model from its truth.
+struct PantsFrame {
+  abcm::sim::Scenario<double> scenario{"pants", "lift", 1};
+  abcm::sim::Frame<double> frame;
+  std::unique_ptr<abcm::Garment<double>> garment;
+  PantsFrame() {
+    frame = scenario.render();
+    for (int f = 0; f < 20; ++f)
+      frame = scenario.step();
+    garment = std::make_unique<abcm::Garment<double>>(abcm::cli::garment_from_truth(
+        frame.truth, abcm::cli::garment_parameters("constrained"), 32));
+  }
+};
+PantsFrame& pants() {
+  static PantsFrame p;
+  return p;
+}
+
+void BM_EdgesRoi(benchmark::State& state) {
+  auto& p = pants();
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(p.frame.cloud.xyz, p.frame.cloud.width,
+                                                             p.frame.cloud.height);
+  auto settings = abcm::cli::tracker_settings(p.scenario.camera());
+  // regions of interest as the tracker computes them: the tracker's first step, then reuse
+  ap::Tracker<double> tracker(settings);
+  abcm::Garment<double> g = *p.garment;
+  tracker.track(g, cloud);
+  std::vector<ap::PixelRect> rects;
+  const auto& cam = p.scenario.camera();
+  for (abcm::Index k = 0; k < p.garment->opening_count(); ++k) {
+    const auto P = cam.to_camera(p.garment->opening_points(k));
+    const auto uv = cam.project_all(P);
+    const double m = settings.range * cam.intrinsics.fx / P.row(2).minCoeff() + 2;
+    rects.push_back({int(uv.row(0).minCoeff() - m), int(uv.row(1).minCoeff() - m),
+                     int(uv.row(0).maxCoeff() + m) + 1, int(uv.row(1).maxCoeff() + m) + 1});
+  }
+  ap::EdgeDetector<double> det(settings.edges);
+  for (auto _ : state) {
+    det.detect(cloud, settings.intrinsics, rects.data(), rects.size());
+    benchmark::DoNotOptimize(det.edge_count());
+  }
+  std::size_t area = 0;
+  for (const auto& r : rects)
+    area += std::size_t((r.x1 - r.x0) * (r.y1 - r.y0));
+  state.counters["roi_pixels"] = double(area);
+  state.counters["edges"] = double(det.edge_count());
+}
+BENCHMARK(BM_EdgesRoi)->Name("BM_EdgesRoi/pants")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ReverseIcp(benchmark::State& state) {
+  // a 32-point opening and 400 edge points, 3 ICP rounds (the tracker's default)
+  abcm::Points3<double> truth(3, 32);
+  for (int i = 0; i < 32; ++i) {
+    const double t = 2 * EIGEN_PI * i / 32;
+    truth.col(i) << 0.12 * std::cos(t), 0.07 * std::sin(t), 0.01 * std::sin(3 * t);
+  }
+  const abcm::Points3<double> edges = abcm::resample_closed(truth, int(state.range(0)));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const abcm::Points3<double> start = (R * truth).colwise() + Eigen::Vector3d(0.01, -0.005, 0.004);
+  abcm::Points3<double> model = start;
+  ap::IcpSettings<double> s;
+  s.tolerance = 0;
+  for (auto _ : state) {
+    model = start;
+    benchmark::DoNotOptimize(ap::reverse_icp<double>(model, edges, s).rms_after);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
+
+void BM_TrackerFrame(benchmark::State& state) {
+  auto& p = pants();
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(p.frame.cloud.xyz, p.frame.cloud.width,
+                                                             p.frame.cloud.height);
+  ap::Tracker<double> tracker(abcm::cli::tracker_settings(p.scenario.camera()));
+  abcm::Garment<double> g = *p.garment;
+  const abcm::Points3<double> start = g.store().positions();
+  tracker.track(g, cloud);  // warm-up
+  double edges = 0, solve = 0, registration = 0;
+  for (auto _ : state) {
+    g.store().positions() = start;
+    tracker.reset();
+    const auto& d = tracker.track(g, cloud);
+    edges += d.ms_edges;
+    registration += d.ms_registration;
+    solve += d.ms_solve;
+  }
+  const double n = double(state.iterations());
+  state.counters["ms_edges"] = edges / n;
+  state.counters["ms_icp_voronoi"] = registration / n;
+  state.counters["ms_solve"] = solve / n;
+}
+BENCHMARK(BM_TrackerFrame)
+    ->Name("BM_TrackerFrame/pants")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

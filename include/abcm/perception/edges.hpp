@@ -240,7 +240,7 @@ class EdgeDetector {
   void parallel_rows(const PixelRect& r, F&& f) {
     if (r.empty()) return;
     const int rows = r.y1 - r.y0;
-    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 8192) {
+    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
       const int mid = r.y0 + rows / 2;
       auto job = [&](int part) {
         const int a = part == 0 ? r.y0 : mid, b = part == 0 ? mid : r.y1;
@@ -475,7 +475,7 @@ class EdgeDetector {
     const PixelRect r = clip(raw, 0);
     parallel_rows(clip(raw, 1), [&](int y, int x0, int x1) { score_row(y, x0, x1); });
     const int rows = r.y1 - r.y0;
-    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 8192) {
+    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
       const int mid = r.y0 + rows / 2;
       std::size_t counts[2] = {0, 0};
       auto job = [&](int part) {
