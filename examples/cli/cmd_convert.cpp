@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file cmd_convert.cpp
+/// @brief `abcm convert`: converts point clouds and meshes between PCD encodings and PLY,
+/// and turns a depth PNG (millimetres) into an organized cloud with pinhole intrinsics.
+#include <abcm/io.hpp>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+
+namespace {
+
+const char* kConvertUsage =
+    "usage: abcm convert IN OUT [--encoding ascii|binary|binary_compressed]\n"
+    "                    [--intrinsics fx,fy,cx,cy] [--color C.png] [--depth-unit M]\n"
+    "  IN   a .pcd or .ply cloud/mesh, or a 16-bit depth .png (needs --intrinsics)\n"
+    "  OUT  a .pcd (organized when IN is organized; --encoding, default binary) or a .ply\n"
+    "       (valid points with colour, or the mesh; --encoding ascii|binary)\n"
+    "  --color C.png  colour registered with the depth image (same size)\n"
+    "  --depth-unit M metres per depth count (default 0.001)\n"
+    "Prints what was read and written.\n";
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A depth PNG back-projected with pinhole intrinsics: an organized cloud in metres.
+abcm::io::PointCloudf cloud_from_depth(const std::string& path, const std::vector<double>& k,
+                                       const std::string& color_path, double unit) {
+  const auto depth = abcm::io::read_depth_png<float>(path, float(unit));
+  abcm::io::PointCloudf c(depth.cols(), depth.rows(), !color_path.empty());
+  for (abcm::Index v = 0; v < depth.rows(); ++v)
+    for (abcm::Index u = 0; u < depth.cols(); ++u) {
+      const float z = depth(v, u);
+      if (!std::isfinite(z)) continue;
+      c.xyz.col(c.index(u, v)) << float((double(u) - k[2]) * double(z) / k[0]),
+          float((double(v) - k[3]) * double(z) / k[1]), z;
+    }
+  if (!color_path.empty()) {
+    const abcm::io::Image8 rgb = abcm::io::read_png8(color_path, 3);
+    if (rgb.width != c.width || rgb.height != c.height)
+      throw std::invalid_argument("--color: " + color_path + " is " + std::to_string(rgb.width) +
+                                  " x " + std::to_string(rgb.height) + ", the depth image " +
+                                  std::to_string(c.width) + " x " + std::to_string(c.height));
+    for (abcm::Index i = 0; i < c.size(); ++i)
+      for (int ch = 0; ch < 3; ++ch)
+        c.rgba[std::size_t(4 * i + ch)] = rgb.data[std::size_t(3 * i + ch)];
+  }
+  return c;
+}
+
+int run_convert(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  std::string encoding = "binary", color;
+  std::vector<double> intrinsics;
+  double unit = 0.001;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", kConvertUsage);
+      return 0;
+    } else if (a == "--encoding") {
+      encoding = value();
+    } else if (a == "--color") {
+      color = value();
+    } else if (a == "--depth-unit") {
+      unit = std::stod(value());
+      if (!(unit > 0)) throw std::invalid_argument("--depth-unit must be positive");
+    } else if (a == "--intrinsics") {
+      const std::string v = value();
+      std::size_t p = 0;
+      while (p <= v.size()) {
+        const std::size_t q = std::min(v.find(',', p), v.size());
+        intrinsics.push_back(std::stod(v.substr(p, q - p)));
+        p = q + 1;
+      }
+      if (intrinsics.size() != 4 || !(intrinsics[0] > 0 && intrinsics[1] > 0))
+        throw std::invalid_argument("--intrinsics needs fx,fy,cx,cy with positive focal lengths");
+    } else if (!a.empty() && a[0] == '-') {
+      throw std::invalid_argument("unknown option " + a + "\n" + kConvertUsage);
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) {
+    std::fprintf(stderr, "%s", kConvertUsage);
+    return 2;
+  }
+  const std::string& in = files[0];
+  const std::string& out = files[1];
+
+  // Read.
+  abcm::io::PointCloudf cloud;
+  abcm::io::Meshf mesh;
+  bool is_mesh = false;
+  if (ends_with(in, ".pcd")) {
+    cloud = abcm::io::read_pcd<float>(in);
+  } else if (ends_with(in, ".ply")) {
+    mesh = abcm::io::read_ply<float>(in);
+    is_mesh = true;
+  } else if (ends_with(in, ".png")) {
+    if (intrinsics.empty())
+      throw std::invalid_argument("a depth PNG needs --intrinsics fx,fy,cx,cy");
+    cloud = cloud_from_depth(in, intrinsics, color, unit);
+  } else {
+    throw std::invalid_argument(in + ": unknown input type (.pcd, .ply or .png)");
+  }
+  if (is_mesh)
+    std::printf("read %s: %ld vertices, %zu triangles%s\n", in.c_str(), long(mesh.vertex_count()),
+                mesh.triangles.size(), mesh.rgba.empty() ? "" : ", colour");
+  else
+    std::printf("read %s: %ld x %ld points, %ld missing%s\n", in.c_str(), long(cloud.width),
+                long(cloud.height), long(cloud.missing_count()),
+                cloud.has_colour() ? ", colour" : "");
+
+  // Write.
+  if (ends_with(out, ".pcd")) {
+    if (is_mesh) {
+      cloud = abcm::io::PointCloudf(mesh.vertex_count(), 1);
+      cloud.xyz = mesh.vertices;
+      cloud.rgba = mesh.rgba;
+    }
+    abcm::io::PcdEncoding enc = abcm::io::PcdEncoding::binary;
+    if (encoding == "ascii") {
+      enc = abcm::io::PcdEncoding::ascii;
+    } else if (encoding == "binary_compressed") {
+      enc = abcm::io::PcdEncoding::binary_compressed;
+    } else if (encoding != "binary") {
+      throw std::invalid_argument("--encoding for PCD: ascii, binary or binary_compressed");
+    }
+    abcm::io::write_pcd(out, cloud, enc);
+    std::printf("wrote %s: PCD %s, %ld x %ld\n", out.c_str(), encoding.c_str(), long(cloud.width),
+                long(cloud.height));
+  } else if (ends_with(out, ".ply")) {
+    abcm::io::PlyWriteOptions opt;
+    if (encoding == "ascii") {
+      opt.format = abcm::io::PlyFormat::ascii;
+    } else if (encoding != "binary") {
+      throw std::invalid_argument("--encoding for PLY: ascii or binary");
+    }
+    if (!is_mesh) mesh = abcm::io::points_of(cloud);
+    abcm::io::write_ply(out, mesh, opt);
+    std::printf("wrote %s: PLY %s, %ld vertices, %zu triangles\n", out.c_str(),
+                opt.format == abcm::io::PlyFormat::ascii ? "ascii" : "binary_little_endian",
+                long(mesh.vertex_count()), mesh.triangles.size());
+  } else {
+    throw std::invalid_argument(out + ": unknown output type (.pcd or .ply)");
+  }
+  return 0;
+}
+
+const abcm::cli::Registration kConvert(
+    "convert", "convert clouds and meshes between PCD encodings and PLY; depth PNG to a cloud",
+    run_convert);
+
+}  // namespace
