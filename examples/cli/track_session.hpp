@@ -32,6 +32,9 @@ struct TrackOptions {
   /// Render the manipulating hand and arm. Off by default: occlusion is then controlled by
   /// `occlusion` alone (the simulated hand hides most of a lifted waist).
   bool show_hand = false;
+  /// Tell the tracker which pixels belong to other objects (the simulated hand and the
+  /// injected occluder), so that only they occlude (see perception::Tracker::track()).
+  bool use_mask = true;
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
 };
@@ -141,7 +144,7 @@ inline bool occluded_frame(int frame, double fraction) {
 
 /// @brief Places a flat occluder 0.25 m in front of the cloud over the image region of
 /// opening `loop_image` (a hand crossing the view rays of the opening's points).
-inline void inject_occluder(io::PointCloud<double>& cloud,
+inline void inject_occluder(io::PointCloud<double>& cloud, std::vector<std::uint8_t>& mask,
                             const Eigen::Matrix<double, 2, Eigen::Dynamic>& loop_image,
                             const Points3<double>& loop_camera, const sim::Camera<double>& cam) {
   const double umin = loop_image.row(0).minCoeff() - 8, umax = loop_image.row(0).maxCoeff() + 8;
@@ -152,6 +155,7 @@ inline void inject_occluder(io::PointCloud<double>& cloud,
       const double x = (u - cam.intrinsics.cx) * z / cam.intrinsics.fx;
       const double y = (v - cam.intrinsics.cy) * z / cam.intrinsics.fy;
       cloud.xyz.col(Index(v) * cloud.width + u) << x, y, z;
+      mask[std::size_t(Index(v) * cloud.width + u)] = 1;
     }
 }
 
@@ -176,6 +180,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   TrackSummary sum;
   double err_sum = 0, s_err_sum = 0, ms_sum = 0;
   int samples = 0, entangled = 0;
+  std::vector<std::uint8_t> mask;
   std::vector<int> occlusion_end(n_open, -1);  // frame the last injected occlusion ended
   std::vector<bool> was_occluded(n_open, false), recovered(n_open, true);
   std::vector<double> tail_error(n_open, 0.0);
@@ -187,12 +192,18 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     std::size_t target = 0;
     for (std::size_t k = 0; k < n_open; ++k)
       if (frame.truth.openings[k].entry) target = k;
+    // what the robot knows of other objects: its own arm (the simulator's hand labels) and
+    // the injected occluder
+    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
+    if (frame.label.data.size() == mask.size())
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        mask[i] = frame.label.data[i] == sim::kLabelHand ? 1 : 0;
     if (occl)
-      inject_occluder(frame.cloud, frame.truth.openings[target].loop_image,
+      inject_occluder(frame.cloud, mask, frame.truth.openings[target].loop_image,
                       frame.truth.openings[target].loop_camera, scenario.camera());
     const auto cloud = perception::OrganizedCloud<double>::from_packed(
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
-    const auto& d = tracker.track(garment, cloud);
+    const auto& d = tracker.track(garment, cloud, opt.use_mask ? mask.data() : nullptr);
     FrameMetrics fm;
     fm.frame = f;
     fm.ms = d.ms_total;

@@ -186,3 +186,51 @@ TEST_CASE("edges: clouds full of NaN give no edges and no NaN normals counted",
                              ap::PinholeIntrinsics<float>{0.f, 0.f, 0.f, 0.f}),
                   std::invalid_argument);
 }
+
+#include <abcm/io/pcd.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+
+TEST_CASE("real Kinect recordings: normals and edge counts are non-trivial and stable",
+          "[perception][edges][data]") {
+  std::string dir = ABCM_TEST_DATA_DIR;
+  if (const char* env = std::getenv("ABCM_DATA_DIR")) dir = env;
+  dir += "/kinect";
+  for (const char* name : {"grabber_frame_0.pcd", "table_scene_mug_stereo_textured.pcd"}) {
+    const std::string path = dir + "/" + name;
+    if (!std::filesystem::exists(path)) {
+      WARN("real data not found, skipped: " << path << " (set ABCM_DATA_DIR)");
+      continue;
+    }
+    auto cloud = abcm::io::read_pcd<float>(path);
+    REQUIRE(cloud.width == 640);
+    REQUIRE(cloud.height == 480);
+    const auto view = ap::OrganizedCloud<float>::from_packed(cloud.xyz, cloud.width, cloud.height);
+    const auto k = ap::estimate_intrinsics(view);
+    CHECK(k.fx > 300.f);
+    CHECK(k.fx < 1500.f);  // 525 (Kinect), 964 (the stereo "mug" scene)
+    ap::EdgeDetector<float> det;
+    det.detect(view, k);
+    const std::size_t edges = det.edge_count(), normals = det.normal_count();
+    INFO(name << ": " << edges << " edges, " << normals << " normals");
+    CHECK(normals > 100000);
+    CHECK(edges > 1000);
+    CHECK(edges < normals / 5);
+    // two threads and a second run give the same result
+    ap::EdgeDetectorSettings<float> s2;
+    s2.threads = 2;
+    ap::EdgeDetector<float> two(s2);
+    two.detect(view, k);
+    CHECK(two.edge_count() == edges);
+    det.detect(view, k);
+    CHECK(det.edge_count() == edges);
+    // stable under extra 0.3 mm depth noise: the count changes by less than 25 %
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0.f, 0.0003f);
+    for (abcm::Index i = 0; i < cloud.xyz.cols(); ++i)
+      if (std::isfinite(cloud.xyz(2, i))) cloud.xyz.col(i) *= 1.f + noise(rng) / cloud.xyz(2, i);
+    det.detect(view, k);
+    CHECK(std::abs(double(det.edge_count()) - double(edges)) < 0.25 * double(edges));
+  }
+}

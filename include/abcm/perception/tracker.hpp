@@ -120,8 +120,14 @@ class Tracker {
 
   /// @brief One tracking step of `garment` with the organized cloud of the current frame.
   /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, ...).
+  /// @param foreign optional width x height mask (row-major, non-zero = another object, e.g.
+  ///        the robot's own arm rendered from its kinematics, or a skin-colour segmentation).
+  ///        With a mask, only masked pixels in front of a model point occlude it, so the
+  ///        garment's own cloth never freezes an opening; without one, any surface in front
+  ///        by more than `occlusion_margin` does.
   template <class Cloud>
-  const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud) {
+  const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud,
+                                        const std::uint8_t* foreign = nullptr) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     const std::size_t n_open = std::size_t(garment.opening_count());
@@ -165,6 +171,7 @@ class Tracker {
         const int ui = int(std::lround(u)), vi = int(std::lround(v));
         if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
         const Scalar zo = Scalar(cloud.point(ui, vi)(2));
+        if (foreign && !foreign[std::size_t(vi) * std::size_t(W) + std::size_t(ui)]) continue;
         if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
       }
       od.occluded_points = in_front;
