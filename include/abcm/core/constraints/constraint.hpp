@@ -53,6 +53,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 #include <utility>
 

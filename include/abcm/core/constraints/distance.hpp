@@ -135,23 +135,23 @@ struct DistanceConstraint {
     if constexpr (std::is_same_v<Scalar, double>) {
       const Index i0 = particles[0], j0 = particles[1];
       const Index i1 = next.particles[0], j1 = next.particles[1];
-      if (i1 == i0 || i1 == j0 || j1 == i0 || j1 == j0) return false;
+      // One branch for all the scalar conditions (bitwise &, no short circuit).
+      if (!((i1 != i0) & (i1 != j0) & (j1 != i0) & (j1 != j0))) return false;
       const Vec3<Scalar> d0 = x.col(i0) - x.col(j0);
       const Vec3<Scalar> d1 = x.col(i1) - x.col(j1);
-      const Scalar sq0 = d0.squaredNorm();
-      const Scalar sq1 = d1.squaredNorm();
-      const Scalar tiny = detail::tiny_squared_norm<Scalar>();
-      if (!(sq0 > tiny) || !(sq1 > tiny)) return false;
       // Lane 0 = this, lane 1 = next; each lane performs project()'s operations.
+      const __m128d sq = _mm_set_pd(d1.squaredNorm(), d0.squaredNorm());
       const __m128d wi = _mm_set_pd(w[i1], w[i0]);
       const __m128d wj = _mm_set_pd(w[j1], w[j0]);
       const __m128d ws = _mm_add_pd(wi, wj);
-      const __m128d len = _mm_sqrt_pd(_mm_set_pd(sq1, sq0));
+      const __m128d len = _mm_sqrt_pd(sq);
       const __m128d clamped = _mm_min_pd(_mm_max_pd(len, _mm_set_pd(next.min_length, min_length)),
                                          _mm_set_pd(next.max_length, max_length));
       const __m128d c = _mm_sub_pd(len, clamped);
+      // Both lanes: not coincident (nor NaN), violated, some particle free.
       const __m128d ok =
-          _mm_and_pd(_mm_cmpneq_pd(c, _mm_setzero_pd()),
+          _mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(sq, _mm_set1_pd(detail::tiny_squared_norm<Scalar>())),
+                                _mm_cmpneq_pd(c, _mm_setzero_pd())),
                      _mm_cmpgt_pd(ws, _mm_set1_pd(detail::min_projection_denominator<Scalar>())));
       if (_mm_movemask_pd(ok) != 3) return false;
       const __m128d f =

@@ -254,77 +254,89 @@ class Solver {
   EIGEN_DONT_INLINE void sweep_range(const C* cs, Scalar* ls, std::size_t n, Positions& x,
                                      const InverseMasses& w, Scalar inv_dt2, Scalar& sweep_max,
                                      std::size_t& moved) {
-    // Locals, not the references: a store to x must not force them through memory.
+    // Locals whose address is never taken (results come back by value), so they
+    // stay in registers whatever the projections store.
     Scalar local_max = sweep_max;
     std::size_t local_moved = moved;
     std::size_t k = 0;
     if constexpr (detail::has_pair_projection<C, Positions, InverseMasses>::value) {
+      // A local view of x: its data pointer cannot alias the points it stores to.
+      Eigen::Map<Positions> xm(x.data(), 3, x.cols());
       for (; k + 1 < n; k += 2) {
-        if (!(cs[k].settings.compliance > Scalar(0)) &&
-            !(cs[k + 1].settings.compliance > Scalar(0)) &&
-            cs[k].project_pair(cs[k + 1], x, w, local_max)) {
+        Scalar pair_max = local_max;
+        const bool rigid = !(cs[k].settings.compliance > Scalar(0)) &
+                           !(cs[k + 1].settings.compliance > Scalar(0));  // one branch
+        if (rigid && cs[k].project_pair(cs[k + 1], xm, w, pair_max)) {
+          local_max = pair_max;
           local_moved += 2;
         } else {
-          project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
-          project<C>(cs[k + 1], x, w, inv_dt2, ls[k + 1], local_max, local_moved);
+          const ProjectionResult<Scalar> r0 = project_out_of_line(cs[k], x, w, inv_dt2, ls[k]);
+          const ProjectionResult<Scalar> r1 =
+              project_out_of_line(cs[k + 1], x, w, inv_dt2, ls[k + 1]);
+          if (r0.violation > local_max) local_max = r0.violation;
+          if (r1.violation > local_max) local_max = r1.violation;
+          local_moved += (r0.moved ? 1u : 0u) + (r1.moved ? 1u : 0u);
         }
       }
     }
-    for (; k < n; ++k)
-      project<C>(cs[k], x, w, inv_dt2, ls[k], local_max, local_moved);
+    for (; k < n; ++k) {
+      const ProjectionResult<Scalar> r = project(cs[k], x, w, inv_dt2, ls[k]);
+      if (r.violation > local_max) local_max = r.violation;
+      local_moved += r.moved ? 1u : 0u;
+    }
     sweep_max = local_max;
     moved = local_moved;
   }
 
   template <class C>
-  void project(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2, Scalar& lambda,
-               Scalar& sweep_max, std::size_t& moved) {
+  EIGEN_DONT_INLINE ProjectionResult<Scalar> project_out_of_line(const C& c, Positions& x,
+                                                                 const InverseMasses& w,
+                                                                 Scalar inv_dt2, Scalar& lambda) {
+    return project(c, x, w, inv_dt2, lambda);
+  }
+
+  // One constraint: the kind's closed-form projection when rigid, else Eq. (1) or XPBD
+  // from evaluate().
+  template <class C>
+  ProjectionResult<Scalar> project(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2,
+                                   Scalar& lambda) {
     if constexpr (detail::has_rigid_projection<C, Positions, InverseMasses>::value) {
-      if (!(c.settings.compliance > Scalar(0))) {  // the kind's closed-form Eq. (1)
-        const ProjectionResult<Scalar> r = c.project(x, w);
-        if (r.violation > sweep_max) sweep_max = r.violation;
-        moved += r.moved ? 1u : 0u;
-        return;
-      }
+      if (!(c.settings.compliance > Scalar(0))) return c.project(x, w);
     }
     if constexpr (C::arity == Eigen::Dynamic) {
       const Index n = c.size();
       if (scratch_.cols() < n) scratch_.resize(3, n);
       Eigen::Ref<Positions> g(scratch_.leftCols(n));
-      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g);
+      return project_with(c, x, w, inv_dt2, lambda, g);
     } else {
       Eigen::Matrix<Scalar, 3, C::arity> g;
-      project_with(c, x, w, inv_dt2, lambda, sweep_max, moved, g);
+      return project_with(c, x, w, inv_dt2, lambda, g);
     }
   }
 
   template <class C, class G>
-  static void project_with(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2,
-                           Scalar& lambda, Scalar& sweep_max, std::size_t& moved, G& g) {
+  static ProjectionResult<Scalar> project_with(const C& c, Positions& x, const InverseMasses& w,
+                                               Scalar inv_dt2, Scalar& lambda, G& g) {
     const Scalar value = c.evaluate(x, g);
-    if (!(c.settings.compliance > Scalar(0))) {
-      const ProjectionResult<Scalar> r = project_pbd(c, x, w, g, value);
-      if (r.violation > sweep_max) sweep_max = r.violation;
-      moved += r.moved ? 1u : 0u;
-      return;
-    }
+    if (!(c.settings.compliance > Scalar(0))) return project_pbd(c, x, w, g, value);
     // XPBD (Macklin et al. 2016): lambda accumulates over the sweeps of one solve().
+    ProjectionResult<Scalar> result;
     const ConstraintKind kind = c.kind();
-    const Scalar viol = violation(kind, value);
-    if (!(viol > Scalar(0))) return;  // satisfied (or NaN: never propagate it)
-    if (viol > sweep_max) sweep_max = viol;
+    result.violation = violation(kind, value);
+    if (!(result.violation > Scalar(0))) return result;  // satisfied (or NaN: never propagate it)
     const Scalar denom = weighted_gradient_norm(c, w, g);
-    if (!(denom > detail::min_projection_denominator<Scalar>())) return;
+    if (!(denom > detail::min_projection_denominator<Scalar>())) return result;
     const Scalar alpha = c.settings.compliance * inv_dt2;
     Scalar next = lambda + (-value - alpha * lambda) / (denom + alpha);
     if (kind == ConstraintKind::LessEqual && next > Scalar(0)) next = Scalar(0);
     if (kind == ConstraintKind::GreaterEqual && next < Scalar(0)) next = Scalar(0);
     const Scalar step = next - lambda;
     using std::isfinite;
-    if (!isfinite(step)) return;
+    if (!isfinite(step)) return result;
     lambda = next;
     apply_gradient_step(c, x, w, g, step);
-    ++moved;
+    result.moved = true;
+    return result;
   }
 
   std::tuple<std::vector<Constraints>...> constraints_;
