@@ -203,6 +203,13 @@ class PlyCursor {
   const std::string& source_;
 };
 
+/// A value read from a file, as text for a message (no cast that could overflow).
+inline std::string ply_number_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
 inline std::vector<std::string_view> ply_tokens(std::string_view line) {
   std::vector<std::string_view> t;
   std::size_t i = 0;
@@ -367,9 +374,9 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
           continue;
         }
         const double n = cur.next(prop.count_type, prop.name.c_str());
-        if (n < 0 || n > double(cur.remaining()))
+        if (!(n >= 0 && n <= double(cur.remaining())))
           throw IoError(source, "PLY " + e.name + " " + std::to_string(i) +
-                                    ": invalid list length " + std::to_string(std::int64_t(n)));
+                                    ": invalid list length " + ply_number_text(n));
         const auto len = std::size_t(n);
         poly.clear();
         for (std::size_t k = 0; k < len; ++k) {
@@ -377,7 +384,7 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
           if (int(p) == face_list) {
             if (!(v >= 0 && v < double(mesh.vertices.cols())))
               throw IoError(source, "PLY face " + std::to_string(i) + ": vertex index " +
-                                        std::to_string(std::int64_t(v)) + " out of range (" +
+                                        ply_number_text(v) + " out of range (" +
                                         std::to_string(mesh.vertices.cols()) + " vertices)");
             poly.push_back(Index(v));
           }
