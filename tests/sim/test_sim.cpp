@@ -354,39 +354,51 @@ TEST_CASE("silhouettes lose pixels, interiors do not", "[sim][noise]") {
   CHECK(double(inner_nan) / inner < 0.01);
 }
 
-TEST_CASE("cloth stays stable over 1000 steps of every scenario", "[sim][cloth]") {
-  const std::vector<std::pair<std::string, std::string>> runs{
-      {"pants", "flat"}, {"pants", "lift"}, {"cap", "cap"}, {"pants", "dress"}};
-  for (const auto& [cat, name] : runs) {
-    INFO(cat << " " << name);
-    ScenarioOptions<double> opt;
-    opt.template_dir = template_dir();
-    Scenario<double> s(cat, name, 11, opt);
-    const auto& mesh = s.mesh();
-    double max_height = 0;
-    for (int f = 0; f < 1000 / opt.steps_per_frame; ++f) {
-      s.advance();
-      const auto& x = s.cloth().positions();
-      REQUIRE(x.allFinite());
-      REQUIRE(s.cloth().velocities().allFinite());
-      max_height = std::max(max_height, x.row(2).maxCoeff());
-    }
+namespace {
+// 1000 cloth steps of one scenario at the default resolution: no NaN, no explosion.
+void check_cloth_stable(const std::string& cat, const std::string& name) {
+  INFO(cat << " " << name);
+  ScenarioOptions<double> opt;
+  opt.template_dir = template_dir();
+  Scenario<double> s(cat, name, 11, opt);
+  const auto& mesh = s.mesh();
+  double max_height = 0;
+  for (int f = 0; f < 1000 / opt.steps_per_frame; ++f) {
+    s.advance();
     const auto& x = s.cloth().positions();
-    CHECK(s.cloth().steps() == 1000);
-    CHECK(x.row(2).minCoeff() > 0.0);                           // never below the table
-    CHECK(x.cwiseAbs().maxCoeff() < 1.5);                       // no explosion
-    CHECK(s.cloth().velocities().cwiseAbs().maxCoeff() < 1.0);  // settled (the hand holds still)
-    double worst = 0;
-    for (const auto& e : mesh.edges) {
-      const double rest = (mesh.rest.col(e[0]) - mesh.rest.col(e[1])).norm();
-      worst = std::max(worst, (x.col(e[0]) - x.col(e[1])).norm() / rest);
-    }
-    CHECK(worst < 1.5);  // edges stretched by less than 50 %
-    if (name == "flat")
-      CHECK(max_height < 0.01);
-    else
-      CHECK(max_height > 0.08);  // the hand lifted the garment
+    REQUIRE(x.allFinite());
+    REQUIRE(s.cloth().velocities().allFinite());
+    max_height = std::max(max_height, x.row(2).maxCoeff());
   }
+  const auto& x = s.cloth().positions();
+  CHECK(s.cloth().steps() == 1000);
+  CHECK(x.row(2).minCoeff() > 0.0);                           // never below the table
+  CHECK(x.cwiseAbs().maxCoeff() < 1.5);                       // no explosion
+  CHECK(s.cloth().velocities().cwiseAbs().maxCoeff() < 1.0);  // settled (the hand holds still)
+  double worst = 0;
+  for (const auto& e : mesh.edges) {
+    const double rest = (mesh.rest.col(e[0]) - mesh.rest.col(e[1])).norm();
+    worst = std::max(worst, (x.col(e[0]) - x.col(e[1])).norm() / rest);
+  }
+  CHECK(worst < 1.5);  // edges stretched by less than 50 %
+  if (name == "flat")
+    CHECK(max_height < 0.01);
+  else
+    CHECK(max_height > 0.08);  // the hand lifted the garment
+}
+}  // namespace
+
+TEST_CASE("cloth stays stable over 1000 steps: flat", "[sim][cloth]") {
+  check_cloth_stable("pants", "flat");
+}
+TEST_CASE("cloth stays stable over 1000 steps: lift", "[sim][cloth]") {
+  check_cloth_stable("pants", "lift");
+}
+TEST_CASE("cloth stays stable over 1000 steps: cap", "[sim][cloth]") {
+  check_cloth_stable("cap", "cap");
+}
+TEST_CASE("cloth stays stable over 1000 steps: dress", "[sim][cloth]") {
+  check_cloth_stable("pants", "dress");
 }
 
 TEST_CASE("dress: lifting opens the waist, a slip lets it fall", "[sim][scenario]") {
