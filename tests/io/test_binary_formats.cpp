@@ -1134,6 +1134,9 @@ TEST_CASE("ply: malformed files are rejected with a clear error", "[io][ply]") {
   expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "vertex index 3 out of range (3 vertices)");
   expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "vertex index -1 out of range");
   expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "has 2 vertices, at least 3 needed");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n1e300 0 1 2\n", "invalid list length 1e+300");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1 -1e300\n", "vertex index -1e+300 out of range");
+  expect_text(ok + "0 0 0\n1 0 0\n0 1 0\nnan 0 1 2\n", "non-integer value");
   expect_text(ok + "0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0\n", "ends while reading z");
   expect_text(ok + "0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", "invalid number 'x' in y");
   expect_text(ok + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n", "non-integer value");
