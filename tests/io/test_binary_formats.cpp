@@ -436,6 +436,9 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
          "invalid PNG size 0 x 5");
   expect(with_chunks({{"IHDR", ihdr_body(100000, 100000, 16, 6, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "too large");
+  // A size that needs 768 MB of scanlines, with a few bytes of data: refused before allocating.
+  expect(with_chunks({{"IHDR", ihdr_body(16000, 16000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
+         "compressed bytes cannot hold");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 2, 2)}, {"IDAT", idat}, {"IEND", {}}}),
          "interlace method 2");
   expect(with_chunks({{"IHDR", Bytes(12, 1)}, {"IDAT", idat}, {"IEND", {}}}), "length 12");
@@ -890,8 +893,10 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
   expect_text(fields + dims + "VIEWPOINT 0 0 0 1 0 0 q\nDATA ascii\n",
               "invalid VIEWPOINT value 'q'");
   expect_text(fields + dims + "DATA zip\n", "unknown DATA encoding 'zip'");
-  expect_text(fields + dims + "DATA ascii\n1 2 3\n", "ends after 1 of 2 points");
-  expect_text(fields + dims + "DATA ascii\n1 2 3\n4 5\n", "point 1 has 2 values, expected 3");
+  expect_text(fields + dims + "DATA ascii\n1.0 2.0 3.0\n", "ends after 1 of 2 points");
+  expect_text(fields + dims + "DATA ascii\n1 2 3\n", "too few for 2 points of 3 values");
+  expect_text(fields + dims + "DATA ascii\n1.0 2.0 3.0\n4.0 5.0\n",
+              "point 1 has 2 values, expected 3");
   expect_text(fields + dims + "DATA ascii\n1 2 3\n4 5 six\n", "invalid number 'six' in field z");
   expect_text(fields + dims + "DATA binary\n" + std::string(23, '\0'),
               "binary data has 23 bytes, expected 24");
@@ -933,6 +938,21 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     expect(b, "corrupt LZF data: back reference before the start");
   }
   expect(text_bytes(head + "abc"), "no size words");
+  {
+    // A huge announced cloud with a few bytes of data fails before allocating.
+    Bytes b = text_bytes(fields + "WIDTH 16777216\nHEIGHT 16\nDATA binary_compressed\n");
+    put_le(b, 4, 4);
+    put_le(b, 0, 4);
+    b.insert(b.end(), {0, 0, 0, 0});
+    expect(b, "uncompressed size 0 is not points * point size");
+    Bytes c = text_bytes(fields + "WIDTH 1000\nHEIGHT 1000\nDATA binary_compressed\n");
+    put_le(c, 4, 4);
+    put_le(c, 12000000, 4);
+    c.insert(c.end(), {0, 0, 0, 0});
+    expect(c, "4 bytes of LZF data cannot hold 12000000 bytes");
+    expect_text(fields + "WIDTH 16777216\nHEIGHT 16\nDATA binary\n", "binary data has 0 bytes");
+    expect_text(fields + "WIDTH 16777216\nHEIGHT 16\nDATA ascii\n0 0 0\n", "too few for 268435456");
+  }
   CHECK_THROWS_WITH(abcm::io::read_pcd<float>("/nonexistent/c.pcd"),
                     Catch::Contains("cannot open"));
   // Writer: inconsistent buffers.

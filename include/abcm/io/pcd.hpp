@@ -351,8 +351,11 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
   cloud.width = h.width;
   cloud.height = h.height;
   cloud.viewpoint = h.viewpoint;
-  cloud.xyz.resize(3, h.points);
-  if (h.find("rgb") >= 0 || h.find("rgba") >= 0) cloud.rgba.assign(std::size_t(4 * h.points), 0);
+  // Allocated only once the data is known to be large enough for the announced points.
+  auto allocate = [&]() {
+    cloud.xyz.resize(3, h.points);
+    if (h.find("rgb") >= 0 || h.find("rgba") >= 0) cloud.rgba.assign(std::size_t(4 * h.points), 0);
+  };
   const std::size_t point_size = h.point_size();
   const auto n = std::size_t(h.points);
   const std::uint8_t* body = data + h.data_offset;
@@ -365,6 +368,7 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
                                 " bytes, expected " + std::to_string(n * point_size) + " (" +
                                 std::to_string(n) + " points of " + std::to_string(point_size) +
                                 " bytes; truncated?)");
+    allocate();
     std::vector<std::size_t> stride(h.fields.size(), point_size);
     std::size_t o = 0;
     for (std::size_t f = 0; f < h.fields.size(); ++f) {
@@ -393,6 +397,12 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
       throw IoError(source, "PCD binary_compressed: compressed size " + std::to_string(compressed) +
                                 " exceeds the " + std::to_string(available - 8) +
                                 " bytes in the file (truncated?)");
+    // LZF expands at most 264 bytes from a 3-byte back reference.
+    if (uncompressed / 88 > compressed)
+      throw IoError(source, "PCD binary_compressed: " + std::to_string(compressed) +
+                                " bytes of LZF data cannot hold " + std::to_string(uncompressed) +
+                                " bytes");
+    allocate();
     std::vector<std::uint8_t> raw(uncompressed);
     if (uncompressed > 0) {
       const std::string problem = lzf_decompress(body + 8, compressed, raw.data(), raw.size());
@@ -423,6 +433,12 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
   const int ix = h.find("x"), iy = h.find("y"), iz = h.find("z");
   const int irgb = h.find("rgb"), irgba = h.find("rgba");
   const int ic = irgba >= 0 ? irgba : irgb;
+  // Every value takes at least one character and a separator.
+  if (n > 0 && (available + 1) / (2 * total) < n)
+    throw IoError(source, "PCD ascii data has " + std::to_string(available) +
+                              " bytes, too few for " + std::to_string(n) + " points of " +
+                              std::to_string(total) + " values (truncated?)");
+  allocate();
   const std::string_view text(reinterpret_cast<const char*>(body), available);
   std::size_t pos = 0;
   std::vector<std::string_view> tok;

@@ -314,6 +314,10 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
     if (pw > 0 && ph > 0)
       expected += std::size_t(ph) * (1 + (std::size_t(pw) * bits_per_pixel + 7) / 8);
   }
+  // Deflate expands at most about 1032:1: refuse before allocating for a garbage size.
+  if (expected / 1032 > idat.size() + 64)
+    throw IoError(source, "truncated PNG image data (" + std::to_string(idat.size()) +
+                              " compressed bytes cannot hold " + std::to_string(expected) + ")");
   std::vector<std::uint8_t> raw = png_inflate(idat, expected, source);
 
   d.samples.assign(std::size_t(h.width) * std::size_t(h.height) * std::size_t(channels), 0);
