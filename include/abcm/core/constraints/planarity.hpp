@@ -135,12 +135,19 @@ struct PlanarityConstraint {
     if (count < 3) return f;  // no polygon, no plane
     f.m = mean_point(points);
     Vec3<Scalar> n = Vec3<Scalar>::Zero();
-    Eigen::Matrix<Scalar, 3, 3> M = Eigen::Matrix<Scalar, 3, 3>::Zero();
+    Scalar xx(0), xy(0), xz(0), yy(0), yz(0), zz(0);  // the 6 distinct entries of M
     detail::for_each_centred_edge(points, f.m,
                                   [&](const Vec3<Scalar>& prev, const Vec3<Scalar>& r) {
                                     n += prev.cross(r);
-                                    M.noalias() += r * r.transpose();
+                                    xx += r.x() * r.x();
+                                    xy += r.x() * r.y();
+                                    xz += r.x() * r.z();
+                                    yy += r.y() * r.y();
+                                    yz += r.y() * r.z();
+                                    zz += r.z() * r.z();
                                   });
+    Eigen::Matrix<Scalar, 3, 3> M;
+    M << xx, xy, xz, xy, yy, yz, xz, yz, zz;
     const Scalar nn = n.squaredNorm();
     if (!(nn > detail::tiny_squared_norm<Scalar>())) return f;
     const Scalar len_n = sqrt(nn);

@@ -295,14 +295,32 @@ class Solver {
     return project(c, x, w, inv_dt2, lambda);
   }
 
-  // One constraint: the kind's closed-form projection when rigid, else Eq. (1) or XPBD
-  // from evaluate().
+  // One constraint: the kind's closed-form projection when rigid (inlined into the
+  // sweep), else Eq. (1) or XPBD from evaluate(); for kinds with a closed form
+  // that generic path is the rare one and stays out of line.
   template <class C>
-  ProjectionResult<Scalar> project(const C& c, Positions& x, const InverseMasses& w, Scalar inv_dt2,
-                                   Scalar& lambda) {
+  EIGEN_ALWAYS_INLINE ProjectionResult<Scalar> project(const C& c, Positions& x,
+                                                       const InverseMasses& w, Scalar inv_dt2,
+                                                       Scalar& lambda) {
     if constexpr (detail::has_rigid_projection<C, Positions, InverseMasses>::value) {
       if (!(c.settings.compliance > Scalar(0))) return c.project(x, w);
+      return project_generic_out_of_line(c, x, w, inv_dt2, lambda);
+    } else {
+      return project_generic(c, x, w, inv_dt2, lambda);
     }
+  }
+
+  template <class C>
+  EIGEN_DONT_INLINE ProjectionResult<Scalar> project_generic_out_of_line(const C& c, Positions& x,
+                                                                         const InverseMasses& w,
+                                                                         Scalar inv_dt2,
+                                                                         Scalar& lambda) {
+    return project_generic(c, x, w, inv_dt2, lambda);
+  }
+
+  template <class C>
+  ProjectionResult<Scalar> project_generic(const C& c, Positions& x, const InverseMasses& w,
+                                           Scalar inv_dt2, Scalar& lambda) {
     if constexpr (C::arity == Eigen::Dynamic) {
       const Index n = c.size();
       if (scratch_.cols() < n) scratch_.resize(3, n);
