@@ -1,0 +1,12 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file init.hpp
+/// @brief Umbrella header of the initialisation layer (Sec. VI): mask to polygon, turning
+/// function matching, opening search (Eq. 25), skeleton deformation, back-projection.
+#pragma once
+
+#include "abcm.hpp"
+#include "init/contour.hpp"
+#include "init/initialiser.hpp"
+#include "init/opening_search.hpp"
+#include "init/segmentation.hpp"
+#include "init/turning_function.hpp"

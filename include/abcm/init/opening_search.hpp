@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file opening_search.hpp
+/// @brief Template overlay, the heuristic search for opening segments (Eq. 25) and the
+/// skeleton deformation of Sec. VI (steps 3-4).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "../core/geometry/polygon.hpp"
+#include "turning_function.hpp"
+
+namespace abcm::init {
+
+/// @brief A similarity transform x -> scale R(rotation) x + translation in the plane: how
+/// the template is laid on top of the extracted polygon.
+struct Overlay {
+  double scale = 1;                                       ///< extracted / template perimeter
+  double rotation = 0;                                    ///< radians, counter-clockwise
+  Eigen::Vector2d translation = Eigen::Vector2d::Zero();  ///< after scaling and rotating
+  /// Applies the transform to one point.
+  Eigen::Vector2d apply(const Eigen::Vector2d& p) const {
+    const double c = std::cos(rotation), s = std::sin(rotation);
+    return scale * Eigen::Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + translation;
+  }
+};
+
+/// Perimeter of a closed 2 x N polygon.
+inline double perimeter_2d(const Eigen::Matrix2Xd& P) {
+  double l = 0;
+  for (Index i = 0; i < P.cols(); ++i)
+    l += (P.col((i + 1) % P.cols()) - P.col(i)).norm();
+  return l;
+}
+
+/// Area centroid of a closed 2 x N polygon (the vertex mean for a zero-area one).
+inline Eigen::Vector2d centroid_2d(const Eigen::Matrix2Xd& P) {
+  double a = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (Index i = 0; i < P.cols(); ++i) {
+    const Eigen::Vector2d p = P.col(i), q = P.col((i + 1) % P.cols());
+    const double w = p.x() * q.y() - q.x() * p.y();
+    a += w;
+    c += w * (p + q);
+  }
+  if (std::abs(a) < 1e-300) return P.rowwise().mean();
+  return c / (3 * a);
+}
+
+/// @brief The overlay of Sec. VI: the template scaled to the extracted polygon's perimeter,
+/// rotated by the turning-function match's rotation, centroids on top of each other.
+inline Overlay overlay_template(const Eigen::Matrix2Xd& template_outline,
+                                const Eigen::Matrix2Xd& polygon,
+                                const TurningFunctionMatch<double>& match) {
+  Overlay o;
+  o.scale = perimeter_2d(polygon) / perimeter_2d(template_outline);
+  o.rotation = match.rotation;
+  o.translation = Eigen::Vector2d::Zero();
+  o.translation = centroid_2d(polygon) - o.apply(centroid_2d(template_outline));
+  return o;
+}
+
+/// @brief Weights and thresholds of the opening search (Eq. 25). Lengths are relative
+/// to the extracted polygon's perimeter, angles in radians.
+struct OpeningSearchSettings {
+  double alpha_arc = 1.0;     ///< \f$ \alpha_1 \f$: arc-length mismatch of the end points
+  double alpha_dist = 1.0;    ///< \f$ \alpha_2 \f$: distance between segment centres
+  double alpha_orient = 0.1;  ///< \f$ \alpha_3 \f$: angle between the segments
+  double alpha_length = 1.0;  ///< \f$ \alpha_4 \f$: length difference
+  /// A candidate \f$ \overline{v_i v_j} \f$ is "approximately linear" when no intermediate
+  /// vertex is farther than this fraction of the perimeter from the chord.
+  double linearity = 0.01;
+};
+
+/// @brief The opening segment found on the extracted polygon.
+struct FoundOpening {
+  Index from = 0;        ///< polygon index of \f$ v_a \f$
+  Index to = 0;          ///< polygon index of \f$ v_b \f$ (reached from `from` counter-clockwise)
+  Eigen::Vector2d a, b;  ///< the end points
+  double cost = 0;       ///< F of Eq. (25)
+};
+
+namespace detail {
+/// Arc positions (unit perimeter) of the vertices of a closed polygon.
+inline std::vector<double> arc_positions(const Eigen::Matrix2Xd& P) {
+  const double L = perimeter_2d(P);
+  std::vector<double> s(std::size_t(P.cols()), 0.0);
+  double acc = 0;
+  for (Index i = 0; i < P.cols(); ++i) {
+    s[std::size_t(i)] = L > 0 ? acc / L : 0;
+    acc += (P.col((i + 1) % P.cols()) - P.col(i)).norm();
+  }
+  return s;
+}
+inline double wrap_half(double x) {
+  x -= std::floor(x + 0.5);
+  return x;  // in [-0.5, 0.5)
+}
+}  // namespace detail
+
+/// @brief Finds the segment \f$ \overline{v_a v_b} \f$ of the counter-clockwise `polygon` that
+/// corresponds to the template opening \f$ \overline{t_a t_b} \f$ (`from`, `to` in the
+/// counter-clockwise `template_outline`) by minimising Eq. (25),
+/// \f$ F = \alpha_1 F_{arc} + \alpha_2 F_{dist} + \alpha_3 F_{orient} + \alpha_4 F_{length} \f$,
+/// over all approximately linear segments. `match` is turning_function_distance(template, polygon).
+/// @throws std::invalid_argument for bad indices or polygons with fewer than 3 vertices.
+inline FoundOpening find_opening(const Eigen::Matrix2Xd& template_outline, Index from, Index to,
+                                 const Eigen::Matrix2Xd& polygon,
+                                 const TurningFunctionMatch<double>& match,
+                                 const OpeningSearchSettings& settings = {}) {
+  const Index n = template_outline.cols(), m = polygon.cols();
+  if (n < 3 || m < 3 || from < 0 || to < 0 || from >= n || to >= n || from == to)
+    throw std::invalid_argument("abcm::init::find_opening: bad polygons or opening indices");
+  const Overlay ov = overlay_template(template_outline, polygon, match);
+  const double L = perimeter_2d(polygon);
+  const auto st = detail::arc_positions(template_outline);
+  const auto sv = detail::arc_positions(polygon);
+  const double sr_t = st[std::size_t(match.reference_a)], sr_v = sv[std::size_t(match.reference_b)];
+  const Eigen::Vector2d ta = ov.apply(template_outline.col(from)),
+                        tb = ov.apply(template_outline.col(to));
+  const Eigen::Vector2d tc = 0.5 * (ta + tb), tdir = tb - ta;
+  const double tlen = tdir.norm();
+  // L(t_i v_j): |signed arc t_r -> t_i minus signed arc v_r -> v_j|, minor arc, unit perimeter
+  auto arc = [&](Index ti, Index vj) {
+    return std::abs(detail::wrap_half((st[std::size_t(ti)] - sr_t) - (sv[std::size_t(vj)] - sr_v)));
+  };
+  FoundOpening best;
+  best.cost = std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < m; ++i)
+    for (Index k = 1; k < m; ++k) {
+      const Index j = (i + k) % m;
+      const Eigen::Vector2d a = polygon.col(i), b = polygon.col(j), ab = b - a;
+      const double len = ab.norm();
+      if (!(len > 0)) continue;
+      double dev = 0;
+      for (Index q = 1; q < k && dev <= settings.linearity * L; ++q) {
+        const Eigen::Vector2d ap = polygon.col((i + q) % m) - a;
+        dev = std::max(dev, std::abs(ab.x() * ap.y() - ab.y() * ap.x()) / len);
+      }
+      if (dev > settings.linearity * L) break;  // longer candidates from i are not linear either
+      const double f_arc = arc(from, i) + arc(to, j);
+      const double f_dist = (0.5 * (a + b) - tc).norm() / L;
+      const double cosang =
+          tlen > 0 ? std::max(-1.0, std::min(1.0, ab.dot(tdir) / (len * tlen))) : 1.0;
+      const double f_orient = std::acos(cosang);
+      const double f_length = std::abs(len - tlen) / L;
+      const double F = settings.alpha_arc * f_arc + settings.alpha_dist * f_dist +
+                       settings.alpha_orient * f_orient + settings.alpha_length * f_length;
+      if (F < best.cost) {
+        best = {i, j, a, b, F};
+      }
+    }
+  return best;
+}
+
+/// @brief Skeleton deformation (Sec. VI, step 4): the central point stays where the overlay
+/// puts it; each branch (2 x K, last column its end point, in template coordinates) is rotated
+/// and stretched about the central point so that its end point lands on `new_end`.
+inline Eigen::Matrix2Xd deform_branch(const Eigen::Matrix2Xd& branch, const Eigen::Vector2d& center,
+                                      const Overlay& overlay, const Eigen::Vector2d& new_end) {
+  const Eigen::Vector2d c = overlay.apply(center);
+  const Eigen::Vector2d e = overlay.apply(branch.col(branch.cols() - 1));
+  const std::complex<double> from(e.x() - c.x(), e.y() - c.y()),
+      to(new_end.x() - c.x(), new_end.y() - c.y());
+  const std::complex<double> k = std::abs(from) > 0 ? to / from : std::complex<double>(1, 0);
+  Eigen::Matrix2Xd out(2, branch.cols());
+  for (Index i = 0; i < branch.cols(); ++i) {
+    const Eigen::Vector2d p = overlay.apply(branch.col(i));
+    const std::complex<double> z = k * std::complex<double>(p.x() - c.x(), p.y() - c.y());
+    out.col(i) << c.x() + z.real(), c.y() + z.imag();
+  }
+  out.col(branch.cols() - 1) = new_end;
+  return out;
+}
+
+/// @brief Back-projection of an opening segment (Sec. VI, step 5): the rectangular boundary
+/// component of height `height` standing on the table above the segment from `a` to `b`
+/// (3D points on the table, `up` the table's unit normal), resampled to `points` points.
+inline Eigen::Matrix3Xd rectangular_opening(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                            const Eigen::Vector3d& up, Index points,
+                                            double height = 0.01) {
+  if (points < 4 || !(height > 0) || !(a - b).allFinite() || !((a - b).norm() > 0))
+    throw std::invalid_argument(
+        "abcm::init::rectangular_opening: need a segment, height > 0, >= 4 points");
+  Eigen::Matrix3Xd corners(3, 4);
+  corners << a, b, b + height * up, a + height * up;
+  return resample_closed(corners, points);
+}
+
+}  // namespace abcm::init
