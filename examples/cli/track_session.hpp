@@ -247,12 +247,10 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     if (on_frame) on_frame(fm, garment, frame.truth);
   }
   for (std::size_t k = 0; k < n_open; ++k) {
-    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm, or it
-    // never got back under 5 mm after an occlusion
-    if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > 20.0)
-      ++sum.lost_openings;
-    else if (!recovered[k])
-      sum.recovery_frames_max = std::max(sum.recovery_frames_max, 999);
+    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm; one that
+    // never got back under 5 mm after an occlusion counts as 999 recovery frames
+    if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > 20.0) ++sum.lost_openings;
+    if (!recovered[k]) sum.recovery_frames_max = 999;
   }
   sum.frames = opt.frames;
   sum.error_mean = samples ? err_sum / samples : 0;
