@@ -105,6 +105,21 @@ struct FastRng {
     return static_cast<float>(r & 0xFFFFFFu) * (1.0f / 16777216.0f);
   }
 };
+
+/// A fixed random pattern (2 M entries) of integers uniform in [-amp, amp], for colour noise.
+inline const std::vector<std::int8_t>& color_noise_pattern(int amp) {
+  static thread_local int cached_amp = -1;
+  static thread_local std::vector<std::int8_t> pattern;
+  if (cached_amp != amp) {
+    FastRng rng(777);
+    const std::uint64_t range = static_cast<std::uint64_t>(2 * amp + 1);
+    pattern.resize(std::size_t(1) << 21);
+    for (auto& p : pattern)
+      p = static_cast<std::int8_t>(static_cast<int>(((rng.next() >> 32) * range) >> 32) - amp);
+    cached_amp = amp;
+  }
+  return pattern;
+}
 }  // namespace detail
 
 /// @brief Applies the Kinect noise model to a noise-free rendering, in place (depth +inf, as
@@ -177,20 +192,18 @@ void apply_kinect_noise(RenderBuffers& buffers, const KinectNoise<Scalar>& noise
     z[i] = zn;
   }
   const int amp = std::min(noise.color_noise, 127);
-  if (amp > 0) {  // integer noise in [-amp, amp] per channel, 3 random bits per channel
-    int lut[8];
-    for (int j = 0; j < 8; ++j)
-      lut[j] = (j * (2 * amp + 1)) / 8 - amp;
-    if (amp == 3) lut[7] = 0;  // exactly uniform on -3..3 except a slightly likelier 0
-    std::uint8_t* c = buffers.color.data.data();
+  if (amp > 0) {
+    // integer noise uniform in [-amp, amp] per channel: a window of a fixed random pattern
+    // at a random offset per frame (cheap, and independent enough between frames)
+    const std::vector<std::int8_t>& pattern = detail::color_noise_pattern(amp);
     const std::size_t n = buffers.color.data.size();
-    for (std::size_t i = 0; i < n; i += 21) {
-      std::uint64_t r = rng.next();
-      const std::size_t end = std::min(n, i + 21);
-      for (std::size_t k = i; k < end; ++k, r >>= 3) {
-        const int v = static_cast<int>(c[k]) + lut[r & 7u];
-        c[k] = static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
-      }
+    const std::size_t span = pattern.size() > n ? pattern.size() - n : 1;
+    const std::int8_t* q = pattern.data() + (n < pattern.size() ? rng.next() % span : 0);
+    std::uint8_t* c = buffers.color.data.data();
+    const std::size_t m = std::min(n, pattern.size());
+    for (std::size_t k = 0; k < m; ++k) {
+      const int v = static_cast<int>(c[k]) + static_cast<int>(q[k]);
+      c[k] = static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
     }
   }
 }
