@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <abcm/init.hpp>
+#include <abcm/io.hpp>
 #include <abcm/sim.hpp>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 
 using abcm::Index;
@@ -188,4 +192,54 @@ TEST_CASE("initialisation on simulated flat garments: category and openings", "[
                             << ang_mean << " deg (means)");
   CHECK(pos_mean < 8.0);
   CHECK(ang_mean < 8.0);
+}
+
+TEST_CASE("colour-only initialisation of the real CloPeMa pants against the human annotation",
+          "[init][real]") {
+  const char* env = std::getenv("ABCM_DATA_DIR");
+  const std::string dir = std::string(env ? env : ABCM_TEST_DATA_DIR) + "/clopema/";
+  if (!std::ifstream(dir + "cloC00023.png")) {
+    WARN("skipped: real data not found in " << dir << " (set ABCM_DATA_DIR)");
+    return;
+  }
+  const auto image = abcm::io::read_png8(dir + "cloC00023.png", 3);
+  const auto annotation = abcm::io::read_yaml(dir + "cloA00023.yaml");
+  REQUIRE(annotation.at("type").as_string() == "pants");
+  const auto& poly = annotation.at("poly_c");
+  REQUIRE(poly.size() == 7);
+  auto landmark = [&](std::size_t i) {
+    return Eigen::Vector2d(poly.at(i).at(std::size_t(0)).as_number(),
+                           poly.at(i).at(std::size_t(1)).as_number());
+  };
+  // openings between landmark pairs (data/README.md): legs (0, 1), (3, 4), waist (5, 6)
+  const std::array<std::array<std::size_t, 2>, 3> marked{{{0, 1}, {3, 4}, {5, 6}}};
+  std::vector<abcm::init::GarmentPrior> priors;
+  for (const auto& c : abcm::sim::garment_categories())
+    for (const char* size : {"child", "adult"})
+      priors.push_back(prior_from(abcm::sim::load_shipped_template<double>(c, size)));
+  const auto mask = abcm::init::segment_by_colour(int(image.width), int(image.height), image.data);
+  const auto boundary = abcm::init::trace_boundary(mask);
+  REQUIRE(boundary.cols() > 100);
+  // image coordinates have v pointing down: mirror to a y-up frame for matching
+  Eigen::Matrix2Xd pts = boundary;
+  pts.row(1) *= -1.0;
+  const auto polygon = abcm::init::approximate_polygon(pts, 6.0);
+  const auto r = abcm::init::initialise_polygon(polygon, priors);
+  INFO("classified as " << r.category << " with " << polygon.cols() << " polygon vertices");
+  CHECK(r.category == "pants");
+  if (r.category != "pants") return;
+  double pos_sum = 0;
+  for (const auto& o : r.openings) {
+    const Eigen::Vector2d a(o.a.x(), -o.a.y()), b(o.b.x(), -o.b.y());
+    double best = 1e9;
+    for (const auto& m : marked)
+      best = std::min(best, (0.5 * (a + b) - 0.5 * (landmark(m[0]) + landmark(m[1]))).norm());
+    INFO("opening centre " << (0.5 * (a + b)).transpose() << " is " << best
+                           << " px from the nearest marked opening");
+    CHECK(best < 60.0);
+    pos_sum += best;
+  }
+  WARN("CloPeMa cloC00023: classified as " << r.category << ", mean opening position error "
+                                           << pos_sum / double(r.openings.size())
+                                           << " px (1280 x 1024 image)");
 }

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -21,15 +22,59 @@
 
 namespace abcm::init {
 
-/// @brief Parameters of segment_garment().
+/// @brief Parameters of segment_garment() and segment_by_colour().
 struct SegmentationSettings {
   double height_threshold = 0.003;  ///< pre-segmentation: foreground above this height (m)
   double height_sigma = 0.002;      ///< spread of the height evidence (m)
   double colour_weight = 1.0;       ///< weight of the colour log-likelihood ratio
   bool use_colour = true;           ///< refine with the colour models
+  int border = 8;  ///< colour only: the image border (pixels) that samples the background
+  int colour_iterations = 4;  ///< colour only: refinements of the two colour models
 };
 
-/// @brief Foreground mask of a garment lying on a table.
+namespace detail {
+/// One diagonal Gaussian in RGB.
+struct ColourGaussian {
+  std::array<double, 3> mean{0, 0, 0}, var{1, 1, 1};
+  double log_norm = 0;
+  /// Log-density up to a constant shared by all classes.
+  double log_density(const std::uint8_t* c) const {
+    double l = -log_norm;
+    for (int k = 0; k < 3; ++k) {
+      const double d = c[k] - mean[std::size_t(k)];
+      l -= 0.5 * d * d / var[std::size_t(k)];
+    }
+    return l;
+  }
+};
+
+/// Fits one Gaussian to the pixels p with select(p) true; false when there are none.
+template <class Select>
+bool fit_colour(const std::vector<std::uint8_t>& rgb, std::size_t n, Select select,
+                ColourGaussian& g) {
+  double count = 0;
+  std::array<double, 3> sum{0, 0, 0}, sq{0, 0, 0};
+  for (std::size_t p = 0; p < n; ++p) {
+    if (!select(p)) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double x = rgb[3 * p + std::size_t(k)];
+      sum[std::size_t(k)] += x;
+      sq[std::size_t(k)] += x * x;
+    }
+    count += 1;
+  }
+  if (count < 1) return false;
+  g.log_norm = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    g.mean[k] = sum[k] / count;
+    g.var[k] = std::max(0.0, sq[k] / count - g.mean[k] * g.mean[k]) + 4.0;  // floor: 2 levels
+    g.log_norm += 0.5 * std::log(g.var[k]);
+  }
+  return true;
+}
+}  // namespace detail
+
+/// @brief Foreground mask of a garment lying on a table (RGB-D input).
 /// @param heights width*height heights above the table (m), row-major, NaN where unknown.
 /// @param rgb optional width*height*3 colour bytes (empty: height only).
 /// @throws std::invalid_argument on size mismatches.
@@ -45,45 +90,54 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& hei
   m.data.assign(n, 0);
   for (std::size_t p = 0; p < n; ++p)
     m.data[p] = heights[p] > s.height_threshold ? 1 : 0;
-  if (s.use_colour && !rgb.empty()) {
-    // one diagonal Gaussian per class, learnt from the pre-segmentation
-    std::array<double, 3> mean[2] = {{0, 0, 0}, {0, 0, 0}}, var[2] = {{0, 0, 0}, {0, 0, 0}};
-    double count[2] = {0, 0};
+  detail::ColourGaussian fg, bg;
+  if (s.use_colour && !rgb.empty() &&
+      detail::fit_colour(
+          rgb, n, [&](std::size_t p) { return std::isfinite(heights[p]) && m.data[p]; }, fg) &&
+      detail::fit_colour(
+          rgb, n, [&](std::size_t p) { return std::isfinite(heights[p]) && !m.data[p]; }, bg)) {
     for (std::size_t p = 0; p < n; ++p) {
-      if (!std::isfinite(heights[p])) continue;
-      const int c = m.data[p];
-      for (int k = 0; k < 3; ++k)
-        mean[c][std::size_t(k)] += rgb[3 * p + std::size_t(k)];
-      count[c] += 1;
+      const double llr = fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p]);
+      const double h = heights[p];
+      const double hterm = std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : 0.0;
+      m.data[p] = s.colour_weight * llr + hterm > 0 ? 1 : 0;
     }
-    if (count[0] > 0 && count[1] > 0) {
-      for (int c = 0; c < 2; ++c)
-        for (auto& v : mean[c])
-          v /= count[c];
-      for (std::size_t p = 0; p < n; ++p) {
-        if (!std::isfinite(heights[p])) continue;
-        const int c = m.data[p];
-        for (int k = 0; k < 3; ++k) {
-          const double d = rgb[3 * p + std::size_t(k)] - mean[c][std::size_t(k)];
-          var[c][std::size_t(k)] += d * d;
-        }
-      }
-      for (int c = 0; c < 2; ++c)
-        for (auto& v : var[c])
-          v = v / count[c] + 4.0;  // floor: 2 grey levels
-      for (std::size_t p = 0; p < n; ++p) {
-        double llr = 0;  // log p(colour | fg) - log p(colour | bg)
-        for (int k = 0; k < 3; ++k) {
-          const double x = rgb[3 * p + std::size_t(k)];
-          const double d1 = x - mean[1][std::size_t(k)], d0 = x - mean[0][std::size_t(k)];
-          llr += -0.5 * d1 * d1 / var[1][std::size_t(k)] - 0.5 * std::log(var[1][std::size_t(k)]) +
-                 0.5 * d0 * d0 / var[0][std::size_t(k)] + 0.5 * std::log(var[0][std::size_t(k)]);
-        }
-        const double h = heights[p];
-        const double hterm = std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : 0.0;
-        m.data[p] = s.colour_weight * llr + hterm > 0 ? 1 : 0;
-      }
-    }
+  }
+  keep_largest_region(m);
+  return m;
+}
+
+/// @brief Foreground mask from colour alone (no depth, unknown table plane): the image
+/// border samples the background colour, pixels unlikely under it seed the garment's
+/// colour model, and both models are refined a few times (two-class Gaussian
+/// classification); the largest region is kept.
+/// @throws std::invalid_argument on size mismatches or an image smaller than its border.
+inline Mask segment_by_colour(int width, int height, const std::vector<std::uint8_t>& rgb,
+                              const SegmentationSettings& s = {}) {
+  const std::size_t n = std::size_t(width) * std::size_t(height);
+  if (width <= 2 * s.border || height <= 2 * s.border || rgb.size() != 3 * n)
+    throw std::invalid_argument("abcm::init::segment_by_colour: bad image size");
+  auto on_border = [&](std::size_t p) {
+    const int u = int(p % std::size_t(width)), v = int(p / std::size_t(width));
+    return u < s.border || v < s.border || u >= width - s.border || v >= height - s.border;
+  };
+  Mask m;
+  m.width = width;
+  m.height = height;
+  m.data.assign(n, 0);
+  detail::ColourGaussian bg, fg;
+  detail::fit_colour(rgb, n, on_border, bg);
+  // seed: pixels more than 3 sigma (in every-channel average) from the background
+  for (std::size_t p = 0; p < n; ++p)
+    m.data[p] = bg.log_density(&rgb[3 * p]) + bg.log_norm < -13.5 ? 1 : 0;
+  for (int it = 0; it < s.colour_iterations; ++it) {
+    if (!detail::fit_colour(
+            rgb, n, [&](std::size_t p) { return m.data[p] != 0; }, fg))
+      break;
+    detail::fit_colour(
+        rgb, n, [&](std::size_t p) { return m.data[p] == 0; }, bg);
+    for (std::size_t p = 0; p < n; ++p)
+      m.data[p] = fg.log_density(&rgb[3 * p]) > bg.log_density(&rgb[3 * p]) ? 1 : 0;
   }
   keep_largest_region(m);
   return m;
