@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -29,7 +30,14 @@ struct TrackerSettings {
       Scalar(0.035);        ///< edge points farther than this from every model point are ignored
   IcpSettings<Scalar> icp;  ///< reverse ICP (max_distance defaults to `range`)
   bool use_icp = true;      ///< run reverse ICP
-  bool use_voronoi = true;  ///< run the Voronoi step
+  /// The ICP motion is kept only when it reduces the RMS edge distance to at most this
+  /// fraction of its value before...
+  Scalar icp_min_improvement = Scalar(1);
+  /// ...and rotates by at most this angle (radians) in one frame. The defaults keep every
+  /// motion that does not increase the residual; on the simulated `lift` 0.6 lowers the
+  /// boundary error from 32 to 19 mm, on `cap` it raises it from 47 to 184 mm.
+  Scalar icp_max_rotation = Scalar(EIGEN_PI);
+  bool use_voronoi = true;            ///< run the Voronoi step
   Scalar voronoi_gain = Scalar(0.5);  ///< Voronoi step gain in [0, 1]
   /// Constant-velocity prediction: before the vision step every opening is shifted by the
   /// motion of its centre in the previous frame (times this factor; 0 = off).
@@ -60,7 +68,8 @@ struct OpeningDiagnostics {
   bool occluded = false;              ///< the opening was not moved by vision (on-off occlusion)
   bool moved = false;                 ///< vision moved the opening
   Scalar icp_rms_before = Scalar(0);  ///< RMS edge-to-model distance before ICP (m)
-  Scalar icp_rms_after = Scalar(0);   ///< ... after ICP (m)
+  Scalar icp_rms_after = Scalar(0);   ///< ... after ICP (m; = before when rejected)
+  bool icp_accepted = false;          ///< the ICP motion was kept
   int voronoi_moved = 0;              ///< model points moved by the Voronoi step
 };
 
@@ -97,6 +106,7 @@ class Tracker {
     if (!(s.range > Scalar(0)) || !(s.voronoi_gain >= Scalar(0) && s.voronoi_gain <= Scalar(1)) ||
         s.min_edge_points < 1 || s.max_edge_points < s.min_edge_points ||
         !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
+        !(s.icp_min_improvement > Scalar(0)) || !(s.icp_max_rotation >= Scalar(0)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
         !(s.occlusion_min_fraction >= Scalar(0) && s.occlusion_min_fraction <= Scalar(1)) ||
         !(s.intrinsics.fx > Scalar(0)) || !(s.intrinsics.fy > Scalar(0)) ||
@@ -223,10 +233,23 @@ class Tracker {
       if (m < settings_.min_edge_points) continue;
       const auto E = edge_buffer_.leftCols(m);
       if (settings_.use_icp) {
+        if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
+        backup_.leftCols(P.cols()) = P;
         const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
         od.icp_rms_before = res.rms_before;
         od.icp_rms_after = res.rms_after;
-        od.moved = od.moved || res.moved;
+        // A rigid motion that does not explain the edges clearly better (edges of several
+        // structures, a partly visible rim) is rejected: the Voronoi step alone follows them.
+        const Scalar angle = Eigen::AngleAxis<Scalar>(res.rotation).angle();
+        const bool accept = res.moved &&
+                            res.rms_after <= settings_.icp_min_improvement * res.rms_before &&
+                            angle <= settings_.icp_max_rotation;
+        if (!accept) {
+          P = backup_.leftCols(P.cols());
+          od.icp_rms_after = od.icp_rms_before;
+        }
+        od.icp_accepted = accept;
+        od.moved = od.moved || accept;
       }
       if (settings_.use_voronoi) {
         od.voronoi_moved =
@@ -276,7 +299,7 @@ class Tracker {
   EdgeDetector<Scalar> detector_;
   FrameDiagnostics<Scalar> diag_;
   std::vector<PixelRect> rects_;
-  Points3<Scalar> edge_buffer_;
+  Points3<Scalar> edge_buffer_, backup_;
   Points3<Scalar> velocity_, previous_;  // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;
 };
