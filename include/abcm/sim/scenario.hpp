@@ -422,7 +422,7 @@ class Scenario {
       key(Scalar(0.5), g);
       key(Scalar(2.0), g + Vec3<Scalar>(Scalar(0), Scalar(0.01), hgt));
       if (options_.slip) {
-        const Scalar ts = Scalar(options_.slip_frame) / Scalar(30);
+        const Scalar ts = Scalar(options_.slip_frame) / options_.frame_rate;
         key(ts, g + Vec3<Scalar>(Scalar(0), Scalar(0.01), hgt));
         key(ts + Scalar(0.7), g + Vec3<Scalar>(Scalar(0), Scalar(0.03), hgt + Scalar(0.08)));
         slip_time_ = ts;
