@@ -29,20 +29,6 @@ Eigen::Matrix2Xd pants_outline() {
   return P;
 }
 
-abcm::init::GarmentPrior prior_from(const abcm::sim::GarmentTemplate<double>& t) {
-  abcm::init::GarmentPrior p;
-  p.category = t.category;
-  p.outline = t.outline;
-  for (const auto& o : t.openings)
-    p.openings.push_back({o.name, o.from, o.to});
-  p.entry = t.entry_index();
-  p.center = t.skeleton_center;
-  for (const auto& o : t.openings)
-    for (const auto& b : t.branches)
-      if (b.opening == o.name) p.branches.push_back(b.points);
-  return p;
-}
-
 }  // namespace
 
 TEST_CASE("turning function distance: invariant to similarity and start vertex", "[init]") {
@@ -124,7 +110,8 @@ TEST_CASE("mask to polygon: largest region, boundary, Douglas-Peucker", "[init]"
 TEST_CASE("initialisation on simulated flat garments: category and openings", "[init][sim]") {
   std::vector<abcm::init::GarmentPrior> priors;
   for (const auto& c : abcm::sim::garment_categories())
-    priors.push_back(prior_from(abcm::sim::load_shipped_template<double>(c, "child")));
+    priors.push_back(
+        abcm::init::prior_from_template(abcm::sim::load_shipped_template<double>(c, "child")));
   double pos_sum = 0, len_sum = 0, ang_sum = 0;
   int segments = 0, correct = 0, runs = 0;
   for (const auto& category : abcm::sim::garment_categories())
@@ -216,7 +203,8 @@ TEST_CASE("colour-only initialisation of the real CloPeMa pants against the huma
   std::vector<abcm::init::GarmentPrior> priors;
   for (const auto& c : abcm::sim::garment_categories())
     for (const char* size : {"child", "adult"})
-      priors.push_back(prior_from(abcm::sim::load_shipped_template<double>(c, size)));
+      priors.push_back(
+          abcm::init::prior_from_template(abcm::sim::load_shipped_template<double>(c, size)));
   const auto mask = abcm::init::segment_by_colour(int(image.width), int(image.height), image.data);
   const auto boundary = abcm::init::trace_boundary(mask);
   REQUIRE(boundary.cols() > 100);

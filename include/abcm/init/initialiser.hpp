@@ -32,6 +32,25 @@ struct GarmentPrior {
   std::vector<Eigen::Matrix2Xd> branches;  ///< per opening, 2 x K path ending at its end point
 };
 
+/// @brief A GarmentPrior from any garment template type with the members of
+/// abcm::sim::GarmentTemplate (`category`, `outline`, `openings` with `name`, `from`,
+/// `to`, `entry_index()`, `skeleton_center`, `branches` with `opening` and `points`), e.g. a
+/// template file read by abcm::sim::load_template().
+template <class Template>
+GarmentPrior prior_from_template(const Template& t) {
+  GarmentPrior p;
+  p.category = t.category;
+  p.outline = t.outline.template cast<double>();
+  for (const auto& o : t.openings)
+    p.openings.push_back({o.name, o.from, o.to});
+  p.entry = t.entry_index();
+  p.center = t.skeleton_center.template cast<double>();
+  for (const auto& o : t.openings)
+    for (const auto& b : t.branches)
+      if (b.opening == o.name) p.branches.push_back(b.points.template cast<double>());
+  return p;
+}
+
 /// @brief Classification and openings of one extracted polygon.
 struct InitialisationResult {
   std::string category;                ///< best-matching prior
