@@ -364,7 +364,7 @@ class Scenario {
     if (name_ == "lift") {
       target = m + Scalar(0.04) * inward;
     } else if (name_ == "dress") {
-      target = m + Scalar(0.06) * inward;
+      target = m + Scalar(0.02) * inward;
     } else {  // cap: the crown, the outline point farthest from the entry opening
       Scalar far = -1;
       for (Index i = 0; i < template_.outline.cols(); ++i) {
@@ -418,13 +418,19 @@ class Scenario {
       }
       key(Scalar(4.4), up + Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(-0.1)));
     } else {  // dress
-      const Scalar hgt = Scalar(0.11) + Scalar(0.02) * Scalar(u(rng));
+      const Scalar hgt = Scalar(0.12) + Scalar(0.02) * Scalar(u(rng));
+      // lift 12 cm while pulling the grasp 6 cm away from the waist, into the garment: the
+      // front rim rises and stays taut, the back rim stays on the table, and the waist opens
+      // (S about 0.5, as the paper's robot aims for)
+      const Eigen::Matrix<Scalar, 2, 1> out2 = place_(target - Scalar(0.01) * inward) - place_(target);
+      const Vec3<Scalar> back = Vec3<Scalar>(out2.x(), out2.y(), Scalar(0)).normalized();
+      const Vec3<Scalar> lifted = g + Scalar(-0.06) * back + Vec3<Scalar>(Scalar(0), Scalar(0), hgt);
       key(Scalar(0.5), g);
-      key(Scalar(2.0), g + Vec3<Scalar>(Scalar(0), Scalar(0.01), hgt));
+      key(Scalar(2.0), lifted);
       if (options_.slip) {
         const Scalar ts = Scalar(options_.slip_frame) / options_.frame_rate;
-        key(ts, g + Vec3<Scalar>(Scalar(0), Scalar(0.01), hgt));
-        key(ts + Scalar(0.7), g + Vec3<Scalar>(Scalar(0), Scalar(0.03), hgt + Scalar(0.08)));
+        key(ts, lifted);
+        key(ts + Scalar(0.7), lifted + Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(0.08)));
         slip_time_ = ts;
       }
     }
