@@ -95,11 +95,17 @@ AttemptRecord run_attempt(const DressOptions& opt, bool slip,
   double rod_progress = 0;  // waypoints travelled
   const double waypoint_step = 0.01;
   abcm::robot::DressingObservation<double> obs;
+  std::vector<std::uint8_t> mask;
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
     const auto cloud = abcm::perception::OrganizedCloud<double>::from_packed(
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
-    tracker.track(garment, cloud);
+    // what the robot knows of other objects: its own arm (the simulator's hand labels)
+    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
+    if (frame.label.data.size() == mask.size())
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        mask[i] = frame.label.data[i] == abcm::sim::kLabelHand ? 1 : 0;
+    tracker.track(garment, cloud, mask.data());
     const double s = abcm::relative_opening_size(garment.opening_points(entry));
     const double s_true = frame.truth.openings[std::size_t(entry)].opening_size;
     rec.time.push_back(frame.time);
