@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../core/config.hpp"
+#include "../core/models/garment.hpp"  // detail::kabsch_rotation
 
 namespace abcm::perception {
 
@@ -136,10 +137,7 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
     if (m < std::max(3, settings.min_correspondences)) break;
     const Eigen::Vector3d me = se / double(m), mc = sc / double(m);
     const Eigen::Matrix3d H = sec - double(m) * me * mc.transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
-    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    const Eigen::Matrix3d R = abcm::detail::kabsch_rotation(H);
     const Eigen::Vector3d t = mc - R * me;
     if (!R.allFinite() || !t.allFinite()) break;
     // model <- T^{-1}(model) = R^T (p - t)
