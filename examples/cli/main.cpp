@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   const auto& table = abcm::cli::commands();
   auto usage = [&](std::ostream& os) {
     os << "usage: abcm <command> [options]\n\ncommands:\n";
-    for (const auto& [name, cmd] : table) os << "  " << name << "  " << cmd.summary << "\n";
+    for (const auto& [name, cmd] : table)
+      os << "  " << name << "  " << cmd.summary << "\n";
     os << "\nabcm <command> --help shows the options of one command.\n";
   };
   if (argc < 2) {

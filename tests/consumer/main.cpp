@@ -27,8 +27,8 @@ int main() {
   Eigen::Matrix<double, 3, Eigen::Dynamic> grad(3, n);
   abcm::writhe_gradient(circle, grad);
   const auto match = abcm::turning_function_distance(square, rotated);
-  std::printf("L = %.6f  S = %.6f  n_z = %.6f  Wr = %.2e  |dWr| = %.2e  turning = %.2e\n",
-              length, s, normal.z(), wr, grad.norm(), match.distance);
+  std::printf("L = %.6f  S = %.6f  n_z = %.6f  Wr = %.2e  |dWr| = %.2e  turning = %.2e\n", length,
+              s, normal.z(), wr, grad.norm(), match.distance);
   const bool ok = s > 0.99 && normal.z() > 0.0 && std::abs(length - 0.2 * EIGEN_PI) < 5e-3 &&
                   std::abs(wr) < 1e-9 && grad.allFinite() && match.distance < 1e-6;
   return ok ? 0 : 1;

@@ -422,9 +422,11 @@ class Scenario {
       // lift 12 cm while pulling the grasp 6 cm away from the waist, into the garment: the
       // front rim rises and stays taut, the back rim stays on the table, and the waist opens
       // (S about 0.5, as the paper's robot aims for)
-      const Eigen::Matrix<Scalar, 2, 1> out2 = place_(target - Scalar(0.01) * inward) - place_(target);
+      const Eigen::Matrix<Scalar, 2, 1> out2 =
+          place_(target - Scalar(0.01) * inward) - place_(target);
       const Vec3<Scalar> back = Vec3<Scalar>(out2.x(), out2.y(), Scalar(0)).normalized();
-      const Vec3<Scalar> lifted = g + Scalar(-0.06) * back + Vec3<Scalar>(Scalar(0), Scalar(0), hgt);
+      const Vec3<Scalar> lifted =
+          g + Scalar(-0.06) * back + Vec3<Scalar>(Scalar(0), Scalar(0), hgt);
       key(Scalar(0.5), g);
       key(Scalar(2.0), lifted);
       if (options_.slip) {

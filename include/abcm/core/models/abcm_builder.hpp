@@ -22,8 +22,9 @@ struct AbcmParameters {
   /// Smoothness \f$ k_s \in [0, 1] \f$: minimum internal angle \f$ \phi = \frac{N-2}{N}\pi k_s \f$
   /// (Eq. 10). 0 disables the angle constraints; 1 allows only the regular N-gon.
   Scalar smoothness = Scalar(0.5);
-  /// Planarity \f$ k_{Pl} \in [0, 1] \f$: bound \f$ d_{Pl} = (\frac{L}{16}(1 - k_{Pl}))^2 \f$ (Eq. 20)
-  /// on the mean squared distance to the best-fit plane; 1 = flat.
+  /// Planarity \f$ k_{Pl} \in [0, 1] \f$ (Eq. 20): bound
+  /// \f$ d_{Pl} = (\frac{L}{16}(1 - k_{Pl}))^2 \f$ on the mean squared distance to the
+  /// best-fit plane; 1 = flat.
   Scalar planarity = Scalar(0.85);
   /// Stretch tolerance t >= 0: each segment may have a length in
   /// [d (1 - t), d (1 + t)] (d = length at initialisation); 0 is the equality
@@ -108,8 +109,10 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
       const Scalar phi = smoothness_angle(n, params.smoothness);
       for (Index colour = 0; colour < 3; ++colour)
         for (Index i = colour; i < n; i += 3)
-          solver.add(AngleConstraint<Scalar>{
-              {bc.particle(i - 1), bc.particle(i), bc.particle(i + 1)}, phi, params.angle_settings});
+          solver.add(
+              AngleConstraint<Scalar>{{bc.particle(i - 1), bc.particle(i), bc.particle(i + 1)},
+                                      phi,
+                                      params.angle_settings});
     }
   }
   if constexpr (SolverT::template holds<MinDistanceConstraint<Scalar>>) {
@@ -118,8 +121,8 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
       for (Index i = 0; i < n; ++i)
         for (Index j = i + 2; j < n; ++j) {
           if (i == 0 && j == n - 1) continue;  // adjacent across the seam
-          solver.add(MinDistanceConstraint<Scalar>{{bc.particle(i), bc.particle(j)}, dmin,
-                                                   params.min_distance_settings});
+          solver.add(MinDistanceConstraint<Scalar>{
+              {bc.particle(i), bc.particle(j)}, dmin, params.min_distance_settings});
         }
     }
   }
@@ -131,7 +134,8 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
           const Scalar d = (x.col(a) - x.col(b)).norm();
           const Scalar t = params.stretch_tolerance;
           const Scalar lo = t < Scalar(1) ? d * (Scalar(1) - t) : Scalar(0);
-          solver.add(DistanceConstraint<Scalar>::band(a, b, lo, d * (Scalar(1) + t), params.distance_settings));
+          solver.add(DistanceConstraint<Scalar>::band(a, b, lo, d * (Scalar(1) + t),
+                                                      params.distance_settings));
         }
     }
   }
