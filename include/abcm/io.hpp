@@ -8,9 +8,9 @@
 
 #include "io/error.hpp"
 #include "io/json.hpp"
-#include "io/png.hpp"
-#include "io/point_cloud.hpp"
 #include "io/pcd.hpp"
 #include "io/ply.hpp"
+#include "io/png.hpp"
+#include "io/point_cloud.hpp"
 #include "io/svg.hpp"
 #include "io/yaml.hpp"

@@ -13,6 +13,6 @@
 #include "sim/image.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scenario.hpp"
-#include "sim/truth_io.hpp"
 #include "sim/sensor.hpp"
 #include "sim/template_io.hpp"
+#include "sim/truth_io.hpp"
