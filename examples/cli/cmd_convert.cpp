@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 
 namespace {
@@ -58,38 +59,14 @@ int run_convert(const std::vector<std::string>& args) {
   std::string encoding = "binary", color;
   std::vector<double> intrinsics;
   double unit = 0.001;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kConvertUsage);
-      return 0;
-    } else if (a == "--encoding") {
-      encoding = value();
-    } else if (a == "--color") {
-      color = value();
-    } else if (a == "--depth-unit") {
-      unit = std::stod(value());
-      if (!(unit > 0)) throw std::invalid_argument("--depth-unit must be positive");
-    } else if (a == "--intrinsics") {
-      const std::string v = value();
-      std::size_t p = 0;
-      while (p <= v.size()) {
-        const std::size_t q = std::min(v.find(',', p), v.size());
-        intrinsics.push_back(std::stod(v.substr(p, q - p)));
-        p = q + 1;
-      }
-      if (intrinsics.size() != 4 || !(intrinsics[0] > 0 && intrinsics[1] > 0))
-        throw std::invalid_argument("--intrinsics needs fx,fy,cx,cy with positive focal lengths");
-    } else if (!a.empty() && a[0] == '-') {
-      throw std::invalid_argument("unknown option " + a + "\n" + kConvertUsage);
-    } else {
-      files.push_back(a);
-    }
-  }
+  abcm::cli::ArgParser parser("abcm convert", kConvertUsage);
+  parser.value("--encoding", encoding).value("--color", color);
+  parser.value("--depth-unit", unit).value("--intrinsics", intrinsics).positional(files);
+  if (!parser.parse(args)) return 0;
+  if (!(unit > 0)) throw std::invalid_argument("--depth-unit must be positive");
+  if (parser.given("--intrinsics") &&
+      (intrinsics.size() != 4 || !(intrinsics[0] > 0 && intrinsics[1] > 0)))
+    throw std::invalid_argument("--intrinsics needs fx,fy,cx,cy with positive focal lengths");
   if (files.size() != 2) {
     std::fprintf(stderr, "%s", kConvertUsage);
     return 2;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "track_session.hpp"
 
@@ -71,21 +72,10 @@ int run_demo(const std::vector<std::string>& args) {
   abcm::cli::TrackOptions opt;
   opt.category = "pants";
   opt.scenario = "lift";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--help") {
-      std::printf("usage: abcm demo [--out DIR] [--frames N] [--seed S]\n");
-      return 0;
-    } else if (args[i] == "--out" && i + 1 < args.size()) {
-      out_dir = args[++i];
-    } else if (args[i] == "--frames" && i + 1 < args.size()) {
-      opt.frames = std::stoi(args[++i]);
-    } else if (args[i] == "--seed" && i + 1 < args.size()) {
-      opt.seed = std::stoull(args[++i]);
-    } else {
-      std::fprintf(stderr, "abcm demo: unknown option '%s'\n", args[i].c_str());
-      return 2;
-    }
-  }
+  abcm::cli::ArgParser parser("abcm demo",
+                              "usage: abcm demo [--out DIR] [--frames N] [--seed S]\n");
+  parser.value("--out", out_dir).value("--frames", opt.frames).value("--seed", opt.seed);
+  if (!parser.parse(args)) return 0;
   try {
     std::filesystem::create_directories(out_dir);
     std::printf("abcm demo: tracking the openings of pants through 'lift' (seed %llu, %d frames)\n",

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "track_session.hpp"
 
@@ -167,6 +168,13 @@ AttemptRecord run_attempt(const DressOptions& opt, bool slip,
   return rec;
 }
 
+const char* kDressUsage =
+    "usage: abcm dress [--seed S] [--frames N] [--no-slip] [--out DIR]\n"
+    "  The dressing task of Sec. VIII-C on the simulated `dress` scenario: grasp\n"
+    "  heuristic, opening-size monitor with failure detection, rod slid through the\n"
+    "  left pant leg by a PA-10 arm. Writes DIR/dress.svg (S over time) and\n"
+    "  DIR/dress.json (summary).\n";
+
 void plot_s(const std::string& path, const std::vector<AttemptRecord>& attempts) {
   std::vector<abcm::io::PlotSeries> series;
   for (std::size_t a = 0; a < attempts.size(); ++a) {
@@ -186,32 +194,10 @@ void plot_s(const std::string& path, const std::vector<AttemptRecord>& attempts)
 
 int run_dress(const std::vector<std::string>& args) {
   DressOptions opt;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const auto& a = args[i];
-    auto next = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help") {
-      std::printf(
-          "usage: abcm dress [--seed S] [--frames N] [--no-slip] [--out DIR]\n"
-          "  The dressing task of Sec. VIII-C on the simulated `dress` scenario: grasp\n"
-          "  heuristic, opening-size monitor with failure detection, rod slid through the\n"
-          "  left pant leg by a PA-10 arm. Writes DIR/dress.svg (S over time) and\n"
-          "  DIR/dress.json (summary).\n");
-      return 0;
-    } else if (a == "--seed") {
-      opt.seed = std::stoull(next());
-    } else if (a == "--frames") {
-      opt.frames = std::stoi(next());
-    } else if (a == "--no-slip") {
-      opt.slip = false;
-    } else if (a == "--out") {
-      opt.out_dir = next();
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "' (see abcm dress --help)");
-    }
-  }
+  abcm::cli::ArgParser parser("abcm dress", kDressUsage);
+  parser.value("--seed", opt.seed).value("--frames", opt.frames).value("--out", opt.out_dir);
+  parser.flag("--no-slip", opt.slip, false);
+  if (!parser.parse(args)) return 0;
   if (opt.frames < 1) throw std::invalid_argument("--frames must be >= 1");
   std::filesystem::create_directories(opt.out_dir);
   abcm::robot::DressingTask<double> task(3);

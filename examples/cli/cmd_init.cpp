@@ -15,24 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 
 namespace {
 
 using abcm::Index;
 
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> v;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t comma = s.find(',', pos);
-    v.push_back(
-        std::stod(s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos)));
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return v;
-}
+const char* kInitUsage =
+    "usage: abcm init --color C.png [--depth D.png --intrinsics fx,fy,cx,cy]\n"
+    "                 [--size child|adult|all] [--out result.json]\n"
+    "  Classifies the garment and finds its openings (Sec. VI). The depth image must be\n"
+    "  registered to the colour image (16-bit millimetres, 0 = missing).\n";
 
 abcm::io::Json point_json(const Eigen::Vector2d& p) {
   return abcm::io::Json::array({p.x(), p.y()});
@@ -41,33 +35,10 @@ abcm::io::Json point_json(const Eigen::Vector2d& p) {
 int run_init(const std::vector<std::string>& args) {
   std::string color_path, depth_path, out_path, size = "all";
   std::vector<double> K;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const auto& a = args[i];
-    auto next = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help") {
-      std::printf(
-          "usage: abcm init --color C.png [--depth D.png --intrinsics fx,fy,cx,cy]\n"
-          "                 [--size child|adult|all] [--out result.json]\n"
-          "  Classifies the garment and finds its openings (Sec. VI). The depth image must be\n"
-          "  registered to the colour image (16-bit millimetres, 0 = missing).\n");
-      return 0;
-    } else if (a == "--color") {
-      color_path = next();
-    } else if (a == "--depth") {
-      depth_path = next();
-    } else if (a == "--intrinsics") {
-      K = parse_list(next());
-    } else if (a == "--size") {
-      size = next();
-    } else if (a == "--out") {
-      out_path = next();
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "' (see abcm init --help)");
-    }
-  }
+  abcm::cli::ArgParser parser("abcm init", kInitUsage);
+  parser.value("--color", color_path).value("--depth", depth_path).value("--intrinsics", K);
+  parser.value("--size", size).value("--out", out_path);
+  if (!parser.parse(args)) return 0;
   if (color_path.empty()) throw std::invalid_argument("--color is required");
   if (!depth_path.empty() && K.size() != 4)
     throw std::invalid_argument("--depth needs --intrinsics fx,fy,cx,cy");

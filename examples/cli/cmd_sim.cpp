@@ -11,28 +11,27 @@
 #include <filesystem>
 #include <string>
 
+#include "args.hpp"
 #include "command.hpp"
 
 namespace {
 
-void usage() {
-  std::printf(
-      "usage: abcm sim --garment CATEGORY --scenario NAME --out DIR [options]\n"
-      "  --garment     leg_warmer | pants | shorts | skirt | t_shirt | sweater | cap\n"
-      "  --scenario    flat | lift | cap | dress\n"
-      "  --out DIR     output folder (created)\n"
-      "  --background  black | multicolor        (default black)\n"
-      "  --seed S      random seed               (default 1)\n"
-      "  --frames N    number of frames          (default 90)\n"
-      "  --size        child | adult             (default child)\n"
-      "  --resolution M  mesh edge length in m   (default 0.02)\n"
-      "  --pcd         ascii | binary | binary_compressed (default binary)\n"
-      "  --no-noise    exact depth and colour\n"
-      "  --slip        dress: the grasp lets go (at --slip-frame, default 75)\n"
-      "  --crossing-arm  an extra arm crosses the view\n"
-      "writes DIR/camera.json, DIR/ground_truth.json, "
-      "DIR/frame_NNNN/{color.png,depth.png,cloud.pcd}\n");
-}
+const char* kSimUsage =
+    "usage: abcm sim --garment CATEGORY --scenario NAME --out DIR [options]\n"
+    "  --garment     leg_warmer | pants | shorts | skirt | t_shirt | sweater | cap\n"
+    "  --scenario    flat | lift | cap | dress\n"
+    "  --out DIR     output folder (created)\n"
+    "  --background  black | multicolor        (default black)\n"
+    "  --seed S      random seed               (default 1)\n"
+    "  --frames N    number of frames          (default 90)\n"
+    "  --size        child | adult             (default child)\n"
+    "  --resolution M  mesh edge length in m   (default 0.02)\n"
+    "  --pcd         ascii | binary | binary_compressed (default binary)\n"
+    "  --no-noise    exact depth and colour\n"
+    "  --slip        dress: the grasp lets go (at --slip-frame, default 75)\n"
+    "  --crossing-arm  an extra arm crosses the view\n"
+    "writes DIR/camera.json, DIR/ground_truth.json, "
+    "DIR/frame_NNNN/{color.png,depth.png,cloud.pcd}\n";
 
 int run_sim(const std::vector<std::string>& args) {
   std::string garment, scenario, out, background = "black", size = "child", pcd = "binary";
@@ -40,45 +39,13 @@ int run_sim(const std::vector<std::string>& args) {
   int frames = 90;
   abcm::sim::ScenarioOptions<double> opt;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--garment") {
-        garment = value();
-      } else if (a == "--scenario") {
-        scenario = value();
-      } else if (a == "--out") {
-        out = value();
-      } else if (a == "--background") {
-        background = value();
-      } else if (a == "--seed") {
-        seed = std::stoull(value());
-      } else if (a == "--frames") {
-        frames = std::stoi(value());
-      } else if (a == "--size") {
-        size = value();
-      } else if (a == "--resolution") {
-        opt.mesh.resolution = std::stod(value());
-      } else if (a == "--pcd") {
-        pcd = value();
-      } else if (a == "--no-noise") {
-        opt.noise.enabled = false;
-      } else if (a == "--slip") {
-        opt.slip = true;
-      } else if (a == "--slip-frame") {
-        opt.slip_frame = std::stoi(value());
-      } else if (a == "--crossing-arm") {
-        opt.crossing_arm = true;
-      } else {
-        throw std::invalid_argument("unknown option " + a);
-      }
-    }
+    abcm::cli::ArgParser parser("abcm sim", kSimUsage);
+    parser.value("--garment", garment).value("--scenario", scenario).value("--out", out);
+    parser.value("--background", background).value("--seed", seed).value("--frames", frames);
+    parser.value("--size", size).value("--resolution", opt.mesh.resolution).value("--pcd", pcd);
+    parser.flag("--no-noise", opt.noise.enabled, false).flag("--slip", opt.slip, true);
+    parser.value("--slip-frame", opt.slip_frame).flag("--crossing-arm", opt.crossing_arm, true);
+    if (!parser.parse(args)) return 0;
     if (garment.empty() || scenario.empty() || out.empty())
       throw std::invalid_argument("--garment, --scenario and --out are required");
     if (frames < 1) throw std::invalid_argument("--frames must be >= 1");
@@ -139,7 +106,7 @@ int run_sim(const std::vector<std::string>& args) {
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abcm sim: %s\n", e.what());
-    if (garment.empty() || scenario.empty() || out.empty()) usage();
+    if (garment.empty() || scenario.empty() || out.empty()) std::fputs(kSimUsage, stdout);
     return 2;
   }
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "track_session.hpp"
 
@@ -97,52 +98,20 @@ int track_clouds(const std::string& dir, const std::string& model_path, const st
 int run_track(const std::vector<std::string>& args) {
   abcm::cli::TrackOptions opt;
   std::string out, clouds, model;
-  bool have_garment = false, have_scenario = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else if (a == "--garment") {
-      opt.category = value();
-      have_garment = true;
-    } else if (a == "--scenario") {
-      opt.scenario = value();
-      have_scenario = true;
-    } else if (a == "--seed") {
-      opt.seed = std::stoull(value());
-    } else if (a == "--frames") {
-      opt.frames = std::stoi(value());
-    } else if (a == "--occlusion") {
-      opt.occlusion = std::stod(value());
-    } else if (a == "--config") {
-      opt.config = value();
-    } else if (a == "--points") {
-      opt.points = std::stoi(value());
-    } else if (a == "--no-noise") {
-      opt.noise = false;
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--clouds") {
-      clouds = value();
-    } else if (a == "--model") {
-      model = value();
-    } else {
-      std::fprintf(stderr, "abcm track: unknown option '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    }
-  }
+  abcm::cli::ArgParser parser("abcm track", kUsage);
+  parser.value("--garment", opt.category).value("--scenario", opt.scenario);
+  parser.value("--seed", opt.seed).value("--frames", opt.frames);
+  parser.value("--occlusion", opt.occlusion).value("--config", opt.config);
+  parser.value("--points", opt.points).flag("--no-noise", opt.noise, false);
+  parser.value("--out", out).value("--clouds", clouds).value("--model", model);
+  if (!parser.parse(args)) return 0;
   try {
     if (!clouds.empty() || !model.empty()) {
       if (clouds.empty() || model.empty())
         throw std::invalid_argument("--clouds and --model go together");
       return track_clouds(clouds, model, out);
     }
-    if (!have_garment || !have_scenario)
+    if (!parser.given("--garment") || !parser.given("--scenario"))
       throw std::invalid_argument("--garment and --scenario are required");
     if (opt.frames < 1 || opt.points < 3 || !(opt.occlusion >= 0 && opt.occlusion < 1))
       throw std::invalid_argument("--frames >= 1, --points >= 3, --occlusion in [0, 1)");

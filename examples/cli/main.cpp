@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "args.hpp"
 #include "command.hpp"
 
 int main(int argc, char** argv) {
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
   }
   try {
     return it->second.run(std::vector<std::string>(argv + 2, argv + argc));
+  } catch (const abcm::cli::UsageError& e) {
+    std::cerr << "abcm " << name << ": " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "abcm " << name << ": error: " << e.what() << "\n";
     return 1;
