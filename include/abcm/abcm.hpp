@@ -14,6 +14,7 @@
 #include "core/constraints/writhe.hpp"
 #include "core/geometry/particle_store.hpp"
 #include "core/geometry/polygon.hpp"
+#include "core/geometry/rigid_motion.hpp"
 #include "core/geometry/writhe.hpp"
 #include "core/models/abcm_builder.hpp"
 #include "core/models/boundary_component.hpp"

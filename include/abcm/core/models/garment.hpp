@@ -5,7 +5,6 @@
 /// every constraint.
 #pragma once
 
-#include <Eigen/SVD>
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -15,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "../geometry/rigid_motion.hpp"  // also the Kabsch rotation of perception
 #include "../solver/solver.hpp"
 #include "abcm_builder.hpp"
 #include "boundary_component.hpp"
@@ -79,49 +79,6 @@ struct ExtendSolver<Solver<Cs...>, Extra...> {
   using type = Solver<Cs..., Extra...>;  ///< the extended solver type
 };
 }  // namespace detail
-
-/// @brief A rigid motion \f$ x \mapsto R x + t \f$.
-template <class Scalar>
-struct RigidMotion {
-  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();  ///< R
-  Vec3<Scalar> translation = Vec3<Scalar>::Zero();                                 ///< t
-};
-
-namespace detail {
-/// The proper rotation R maximising \f$ \mathrm{tr}(R H) \f$ for the cross-covariance
-/// \f$ H = \sum_i (a_i - \bar a)(b_i - \bar b)^T \f$ (Kabsch); identity if not finite.
-template <class Scalar>
-Eigen::Matrix<Scalar, 3, 3> kabsch_rotation(const Eigen::Matrix<Scalar, 3, 3>& H) {
-  Eigen::JacobiSVD<Eigen::Matrix<Scalar, 3, 3>> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix<Scalar, 3, 3> V = svd.matrixV();
-  Eigen::Matrix<Scalar, 3, 3> R = V * svd.matrixU().transpose();
-  if (R.determinant() < Scalar(0)) {
-    V.col(2) = -V.col(2);
-    R = V * svd.matrixU().transpose();
-  }
-  if (!R.allFinite()) R.setIdentity();
-  return R;
-}
-}  // namespace detail
-
-/// @brief Least-squares rigid motion taking the points `from` onto `to` (same size, 3 x K,
-/// K >= 1): Kabsch's method, a proper rotation (det R = +1). Degenerate point sets (coincident
-/// or collinear) give one of the minimisers, never NaN for finite input. No heap allocation.
-template <class DerivedA, class DerivedB>
-RigidMotion<ScalarOf<DerivedA>> best_rigid_motion(const Eigen::MatrixBase<DerivedA>& from,
-                                                  const Eigen::MatrixBase<DerivedB>& to) {
-  using S = ScalarOf<DerivedA>;
-  ABCM_ASSERT(from.rows() == 3 && to.rows() == 3 && from.cols() == to.cols() && from.cols() >= 1,
-              "best_rigid_motion needs two 3 x K matrices, K >= 1");
-  const Vec3<S> ca = mean_point(from), cb = mean_point(to);
-  Eigen::Matrix<S, 3, 3> H = Eigen::Matrix<S, 3, 3>::Zero();
-  for (Index i = 0; i < from.cols(); ++i)
-    H.noalias() += (from.col(i) - ca) * (to.col(i) - cb).transpose();
-  RigidMotion<S> m;
-  m.rotation = detail::kabsch_rotation(H);
-  m.translation = cb - m.rotation * ca;
-  return m;
-}
 
 /// @brief The solver type of a Garment: every ABCM constraint kind of AbcmSolver (distance,
 /// angle, minimum distance, planarity, writhe when AbcmSolver holds it), which also serve
@@ -332,9 +289,7 @@ class Garment {
     for (const auto& o : openings_)
       for (Index i = o.component.first; i < o.component.first + o.component.count; ++i)
         H.noalias() += (reference_.col(i) - ca) * (x.col(i) - cb).transpose();
-    RigidMotion<Scalar> m;
-    m.rotation = detail::kabsch_rotation(H);
-    m.translation = cb - m.rotation * ca;
+    const RigidMotion<Scalar> m = detail::rigid_motion_from_covariance(H, ca, cb);
     const auto& w = store_.inverse_masses();
     auto move = [&](Index p) {
       if (w[p] > Scalar(0)) x.col(p) = (m.rotation * x.col(p) + m.translation).eval();
