@@ -37,6 +37,8 @@ struct TrackOptions {
   bool use_mask = true;
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
+  /// Optional change of the garment model's parameters before the run.
+  std::function<void(GarmentParameters<double>&)> tune_garment;
 };
 
 /// @brief Garment parameters of a named configuration (Fig. 6): `constrained` (k_s = 0.5,
@@ -171,7 +173,9 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   so.show_hand = opt.show_hand;
   sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, so);
   auto frame = scenario.render();
-  auto garment = garment_from_truth(frame.truth, garment_parameters(opt.config), opt.points);
+  GarmentParameters<double> params = garment_parameters(opt.config);
+  if (opt.tune_garment) opt.tune_garment(params);
+  auto garment = garment_from_truth(frame.truth, params, opt.points);
   auto settings = tracker_settings(scenario.camera());
   if (opt.tune) opt.tune(settings);
   perception::Tracker<double> tracker(settings);

@@ -367,6 +367,29 @@ TEMPLATE_TEST_CASE("ABCM builder: the paper's constraint set and its parameters"
     for (int s : seen)
       CHECK(s == 1);
   }
+  SECTION("a flattened opening: the guard never exceeds the initial distances") {
+    // A 20 cm x 4 mm ellipse: front and back rims 4 mm apart, far less than half a segment
+    // (~1.3 cm). The guard must not push the layers apart (S stays put under solve()).
+    abcm::ParticleStore<S> flat_store;
+    Points3<S> flat(3, n);
+    for (Index i = 0; i < n; ++i) {
+      const double a = 2 * EIGEN_PI * double(i) / double(n);
+      flat.col(i) = abcm::Vec3<S>(S(0.1 * std::cos(a)), S(0), S(0.002 * std::sin(a)));
+    }
+    const auto fb = abcm::add_boundary_component(flat_store, flat);
+    abcm::AbcmSolver<S> fs;
+    abcm::AbcmParameters<S> p;
+    p.smoothness = S(0);  // the ends of a flat ellipse are sharper than k_s = 0.5 allows
+    abcm::add_abcm_constraints(fs, flat_store, fb, p);
+    for (const auto& c : fs.template constraints<abcm::MinDistanceConstraint<S>>()) {
+      const S d = (flat.col(c.particles[0]) - flat.col(c.particles[1])).norm();
+      CHECK(double(c.min_distance) <= double(d) + 1e-6);
+      CHECK(double(c.min_distance) <= 0.5 * double(abcm::arc_length(flat)) / double(n) + 1e-6);
+    }
+    const double s0 = double(abcm::relative_opening_size(fb.points(flat_store)));
+    fs.solve(flat_store);
+    CHECK(double(abcm::relative_opening_size(fb.points(flat_store))) == Approx(s0).margin(2e-3));
+  }
   SECTION("stretch tolerance band") {
     abcm::AbcmSolver<S> loose;
     abcm::AbcmParameters<S> p;

@@ -174,6 +174,52 @@ TEST_CASE("edges: the near-table parameter set finds the weak edge of flat cloth
   CHECK((tabled.label(240 * 640 + 320) & ap::kNearTable) != 0);
 }
 
+TEST_CASE("edges: near the table the contour lies on the step, normal edges straddle it",
+          "[perception][edges]") {
+  // The same 4 mm cloth disc (radius 0.1 m): the contour edges of the near-table set lie on
+  // its rim; normal-angle differences find the step at about `edge_radius` to either side.
+  const double table = 1.0;
+  const auto xyz =
+      abcm_test::render({{{0.0, 0.0, table - 0.004}, Eigen::Vector3d::UnitZ(), 0.0, 0.1}}, table,
+                        640, 480, 0.0005, 4);
+  const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
+  // mean |r - 0.1| and count of the edge points within 3 cm of the rim
+  auto rim_offset = [&](const ap::EdgeDetector<float>& det, std::size_t& n) {
+    double sum = 0;
+    n = 0;
+    for (std::size_t e = 0; e < det.edge_count(); ++e) {
+      const auto p = det.point(det.edges()[e]);
+      const double d = std::abs(std::hypot(double(p(0)), double(p(1))) - 0.1);
+      if (d < 0.03) {
+        sum += d;
+        ++n;
+      }
+    }
+    return n ? sum / double(n) : 1.0;
+  };
+  ap::EdgeDetectorSettings<float> s;
+  s.use_table = true;
+  // given pointing away from the camera: the detector turns it around
+  s.table = {Eigen::Vector3f(0, 0, float(table)), Eigen::Vector3f::UnitZ(), 0.f};
+  ap::EdgeDetector<float> contour(s);
+  contour.detect(cloud, {});
+  s.near_table.contour_height = 0.f;
+  s.near_table.normal_edges = true;
+  ap::EdgeDetector<float> normal(s);
+  normal.detect(cloud, {});
+  std::size_t nc = 0, nn = 0;
+  const double off_contour = rim_offset(contour, nc), off_normal = rim_offset(normal, nn);
+  INFO("contour: " << nc << " points, mean offset " << off_contour << " m; normal: " << nn
+                   << " points, " << off_normal << " m");
+  CHECK(nc > 250);  // one closed ring of ~330 pixels
+  CHECK(off_contour < 0.003);
+  CHECK(off_normal > 0.004);
+  std::size_t labelled = 0;
+  for (std::size_t e = 0; e < contour.edge_count(); ++e)
+    labelled += (contour.label(contour.edges()[e]) & ap::kContourEdge) ? 1 : 0;
+  CHECK(labelled == contour.edge_count());
+}
+
 TEST_CASE("edges: clouds full of NaN give no edges and no NaN normals counted",
           "[perception][edges]") {
   Eigen::Matrix<float, 3, Eigen::Dynamic> xyz(3, 640 * 480);

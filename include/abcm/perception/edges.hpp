@@ -22,11 +22,12 @@ namespace abcm::perception {
 
 /// Bits of an edge label (EdgeDetector::label()).
 enum EdgeLabel : std::uint8_t {
-  kNoEdge = 0,      ///< not an edge (or no data)
-  kNormalEdge = 1,  ///< normal-angle difference above the threshold (a crease or rim)
-  kDepthEdge = 2,   ///< occluding side of a depth discontinuity (or of missing depth)
-  kHasNormal = 4,   ///< the pixel has a valid normal
-  kNearTable = 8,   ///< the pixel used the near-table parameter set
+  kNoEdge = 0,        ///< not an edge (or no data)
+  kNormalEdge = 1,    ///< normal-angle difference above the threshold (a crease or rim)
+  kDepthEdge = 2,     ///< occluding side of a depth discontinuity (or of missing depth)
+  kHasNormal = 4,     ///< the pixel has a valid normal
+  kNearTable = 8,     ///< the pixel used the near-table parameter set
+  kContourEdge = 16,  ///< garment side of the outline of a flat garment (height above the table)
 };
 
 /// @brief One parameter set of the edge detector; every length in metres, so the same
@@ -47,6 +48,13 @@ struct EdgeParameters {
   bool missing_is_edge = true;
   bool normal_edges = true;  ///< detect normal-angle edges
   bool depth_edges = true;   ///< detect depth-discontinuity edges
+  /// Contour edges (used only near the table, 0 = off): a pixel at least this high above
+  /// the table plane with a 4-neighbour below that height is on the outline of the cloth
+  /// lying there. A flat garment's rim is a step of a few millimetres; normal-angle
+  /// differences find it twice, `edge_radius` to either side of the step (table side and
+  /// cloth side), which pulls the two layers of a flat opening apart. The contour lies on
+  /// the step itself.
+  Scalar contour_height = Scalar(0);
 
   /// Parameters for the weak edges of a garment lying flat on the table (Sec. VII):
   /// a smaller angle threshold and depth jump.
@@ -55,6 +63,8 @@ struct EdgeParameters {
     p.max_angle = Scalar(0.2);
     p.depth_jump = Scalar(0.003);
     p.depth_jump_quadratic = Scalar(0.002);
+    p.normal_edges = false;  // the contour replaces the two straddling normal edges
+    p.contour_height = Scalar(0.0025);
     return p;
   }
 };
@@ -65,7 +75,8 @@ struct EdgeDetectorSettings {
   EdgeParameters<Scalar> general;  ///< away from the table
   EdgeParameters<Scalar> near_table = EdgeParameters<Scalar>::near_table();  ///< near the table
   bool use_table = false;  ///< apply `near_table` within `table_band` of `table`
-  Plane<Scalar> table{Vec3<Scalar>::Zero(), Vec3<Scalar>::UnitZ(), Scalar(0)};  ///< table plane
+  /// Table plane in the camera frame (the detector orients its normal toward the camera).
+  Plane<Scalar> table{Vec3<Scalar>::Zero(), Vec3<Scalar>::UnitZ(), Scalar(0)};
   Scalar table_band = Scalar(0.03);  ///< distance (m) to the table below which `near_table` applies
   int max_step = 8;                  ///< largest pixel step of any neighbourhood
   /// Half width (pixels) of the depth-aware box filter applied to depth before normals
@@ -111,7 +122,7 @@ class EdgeDetector {
     for (const auto* p : {&s.general, &s.near_table})
       if (!(p->normal_radius > Scalar(0)) || !(p->edge_radius > Scalar(0)) ||
           !(p->max_angle > Scalar(0)) || !(p->depth_jump > Scalar(0)) ||
-          !(p->depth_jump_quadratic >= Scalar(0)))
+          !(p->depth_jump_quadratic >= Scalar(0)) || !(p->contour_height >= Scalar(0)))
         throw std::invalid_argument(
             "abcm::perception::EdgeDetector: radii and thresholds must be > 0");
     if (s.max_step < 2 || s.max_step > 64 || s.threads < 1 || !(s.table_band >= Scalar(0)) ||
@@ -119,6 +130,9 @@ class EdgeDetector {
       throw std::invalid_argument(
           "abcm::perception::EdgeDetector: max_step in [2,64], smoothing in [0,16], threads >= 1");
     settings_ = s;
+    // heights are measured toward the camera (the origin), whichever way the normal was given
+    const Vec3<Scalar>& n = s.table.normal;
+    if (n.dot(-s.table.point) < Scalar(0)) settings_.table.normal = -n;
     cos_max_[0] = std::cos(s.general.max_angle);
     cos_max_[1] = std::cos(s.near_table.max_angle);
     if (s.threads > 1 && !worker_) worker_ = std::make_unique<detail::WorkerPair>();
@@ -316,13 +330,17 @@ class EdgeDetector {
     }
   }
 
+  // Signed height of pixel i's (smoothed) point above the table plane; NaN without depth.
+  Scalar height(std::size_t i) const {
+    const Vec3<Scalar>& n = settings_.table.normal;
+    const Vec3<Scalar>& o = settings_.table.point;
+    return n(0) * (x_[i] - o(0)) + n(1) * (y_[i] - o(1)) + n(2) * (z_[i] - o(2));
+  }
+
   const EdgeParameters<Scalar>& params_at(std::size_t i, bool& near_table) const {
     near_table = false;
     if (settings_.use_table) {
-      const Vec3<Scalar>& n = settings_.table.normal;
-      const Vec3<Scalar>& o = settings_.table.point;
-      const Scalar d = n(0) * (x_[i] - o(0)) + n(1) * (y_[i] - o(1)) + n(2) * (z_[i] - o(2));
-      near_table = std::abs(d) < settings_.table_band;
+      near_table = std::abs(height(i)) < settings_.table_band;
     }
     return near_table ? settings_.near_table : settings_.general;
   }
@@ -418,6 +436,13 @@ class EdgeDetector {
           if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
             lab |= kDepthEdge;
         }
+        if (near && p.contour_height > Scalar(0) && height(i) >= p.contour_height) {
+          const bool nb[4] = {x > 0 && height(i - 1) < p.contour_height,
+                              x + 1 < W && height(i + 1) < p.contour_height,
+                              y > 0 && height(i - w) < p.contour_height,
+                              y + 1 < H && height(i + w) < p.contour_height};
+          if (nb[0] || nb[1] || nb[2] || nb[3]) lab |= kContourEdge;
+        }
         if (p.normal_edges) {
           // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
           const int k = step_for(p.edge_radius, Scalar(1) / z0);
@@ -467,7 +492,7 @@ class EdgeDetector {
         if (keep) lab |= kNormalEdge;
       }
       labels_[i] = lab;
-      if (lab & (kNormalEdge | kDepthEdge)) out[count++] = std::int32_t(i);
+      if (lab & (kNormalEdge | kDepthEdge | kContourEdge)) out[count++] = std::int32_t(i);
     }
   }
 

@@ -20,11 +20,23 @@ namespace abcm::perception {
 template <class Scalar>
 struct IcpSettings {
   int iterations = 3;  ///< correspondence / alignment rounds
-  /// Correspondences farther than this (m) are ignored (outliers); <= 0 keeps all.
+  /// Correspondences farther than this (m) are ignored (outliers) in the first round; <= 0
+  /// keeps all. It is also the truncation of the residuals (`rms_before`, `rms_after`).
   Scalar max_distance = Scalar(0.03);
+  /// Outlier distance of the last round (m): the rounds shrink it geometrically from
+  /// `max_distance` to this value, so a far model is first pulled in by all the edges
+  /// around it and then fitted to the nearest ones only (<= 0: `max_distance` throughout).
+  Scalar final_max_distance = Scalar(0);
   /// Stop when an iteration moves the model by less than this (m, largest point motion).
   Scalar tolerance = Scalar(1e-5);
   int min_correspondences = 6;  ///< fewer: the model is left unchanged
+  /// Rotation damping \f$ \mu \ge 0 \f$: each alignment maximises
+  /// \f$ \mathrm{tr}(R H) + \mu \sum_k |e_k - \bar e|^2 \mathrm{tr}(R) \f$, a prior toward no
+  /// rotation, relative to the spread of the edge points. About an axis the correspondences
+  /// do not determine (edge points along one line: the rim of a flat opening, a partly seen
+  /// hem) plain Kabsch returns an arbitrary rotation that flips the model over; with
+  /// damping it does not rotate there. Well-spread edges are barely affected (0 = Kabsch).
+  Scalar rotation_damping = Scalar(0.05);
 };
 
 /// @brief Result of reverse_icp().
@@ -34,11 +46,15 @@ struct IcpResult {
   /// by \f$ T^{-1} \f$.
   Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Vec3<Scalar> translation = Vec3<Scalar>::Zero();  ///< t of T
-  Scalar rms_before = Scalar(0);                    ///< RMS edge-to-model distance before (m)
-  Scalar rms_after = Scalar(0);                     ///< RMS edge-to-model distance after (m)
-  int iterations = 0;                               ///< alignment rounds performed
-  Index correspondences = 0;                        ///< inlier edge points of the last round
-  bool moved = false;  ///< false when too few correspondences (model unchanged)
+  /// Truncated RMS edge-to-model distance before (m): \f$ \sqrt{\frac{1}{M}\sum_k
+  /// \min(d_k^2, \tau^2)} \f$ over the M finite edge points, \f$ \tau \f$ = `max_distance`
+  /// (no truncation when that is <= 0). Comparable before and after, however many edges are
+  /// inliers.
+  Scalar rms_before = Scalar(0);
+  Scalar rms_after = Scalar(0);  ///< the same after the alignment (m)
+  int iterations = 0;            ///< alignment rounds performed
+  Index correspondences = 0;     ///< inlier edge points of the last round
+  bool moved = false;            ///< false when too few correspondences (model unchanged)
 };
 
 namespace detail {
@@ -77,6 +93,25 @@ Scalar closest_on_loop(const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& e, Ve
   return best;
 }
 
+/// \f$ \sqrt{\frac{1}{M}\sum_k \min(d_k^2, \tau^2)} \f$: the truncated RMS distance of the M
+/// finite points of `edges` to the closed polyline `P` (`max_d2` = \f$ \tau^2 \f$).
+template <class DP, class DE, class Scalar>
+Scalar truncated_rms(const Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& edges,
+                     Scalar max_d2) {
+  double sq = 0.0;
+  Index m = 0;
+  for (Index k = 0; k < edges.cols(); ++k) {
+    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+    if (!e.allFinite()) continue;
+    Vec3<Scalar> c;
+    Index nearest;
+    const Scalar d2 = closest_on_loop(P, e, c, nearest);
+    sq += double(std::min(d2, max_d2));
+    ++m;
+  }
+  return Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
+}
+
 /// Index of the model point nearest to `e` (its Voronoi region) and the squared distance.
 template <class DP, class Scalar>
 Index nearest_point(const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& e, Scalar& d2) {
@@ -112,11 +147,22 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
                             : std::numeric_limits<Scalar>::infinity();
   Eigen::Matrix3d R_total = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t_total = Eigen::Vector3d::Zero();
-  for (int it = 0; it < std::max(1, settings.iterations); ++it) {
+  const int rounds = std::max(1, settings.iterations);
+  const bool anneal =
+      settings.max_distance > Scalar(0) && settings.final_max_distance > Scalar(0) && rounds > 1;
+  result.rms_before = detail::truncated_rms(model, edges, max_d2);
+  for (int it = 0; it < rounds; ++it) {
+    Scalar round_d2 = max_d2;
+    if (anneal) {
+      const Scalar d =
+          settings.max_distance * std::pow(settings.final_max_distance / settings.max_distance,
+                                           Scalar(it) / Scalar(rounds - 1));
+      round_d2 = d * d;
+    }
     // Accumulate in double: sums of ~1 m coordinates over many points.
     Eigen::Vector3d se = Eigen::Vector3d::Zero(), sc = Eigen::Vector3d::Zero();
     Eigen::Matrix3d sec = Eigen::Matrix3d::Zero();
-    double sq = 0.0;
+    double sq = 0.0, see = 0.0;
     Index m = 0;
     for (Index k = 0; k < edges.cols(); ++k) {
       const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
@@ -124,19 +170,22 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
       Vec3<Scalar> c;
       Index nearest;
       const Scalar d2 = detail::closest_on_loop(model, e, c, nearest);
-      if (!(d2 <= max_d2)) continue;
+      if (!(d2 <= round_d2)) continue;
       const Eigen::Vector3d ed = e.template cast<double>(), cd = c.template cast<double>();
       se += ed;
       sc += cd;
       sec += ed * cd.transpose();
+      see += ed.squaredNorm();
       sq += double(d2);
       ++m;
     }
-    if (it == 0) result.rms_before = Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
     result.correspondences = m;
     if (m < std::max(3, settings.min_correspondences)) break;
     const Eigen::Vector3d me = se / double(m), mc = sc / double(m);
-    const Eigen::Matrix3d H = sec - double(m) * me * mc.transpose();
+    const double spread = std::max(0.0, see - double(m) * me.squaredNorm());
+    const Eigen::Matrix3d H =
+        sec - double(m) * me * mc.transpose() +
+        double(settings.rotation_damping) * spread * Eigen::Matrix3d::Identity();
     const Eigen::Matrix3d R = abcm::detail::kabsch_rotation(H);
     const Eigen::Vector3d t = mc - R * me;
     if (!R.allFinite() || !t.allFinite()) break;
@@ -156,20 +205,7 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
     ++result.iterations;
     if (std::sqrt(motion) < settings.tolerance) break;
   }
-  // residual after alignment
-  double sq = 0.0;
-  Index m = 0;
-  for (Index k = 0; k < edges.cols(); ++k) {
-    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
-    if (!e.allFinite()) continue;
-    Vec3<Scalar> c;
-    Index nearest;
-    const Scalar d2 = detail::closest_on_loop(model, e, c, nearest);
-    if (!(d2 <= max_d2)) continue;
-    sq += double(d2);
-    ++m;
-  }
-  result.rms_after = Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
+  result.rms_after = result.moved ? detail::truncated_rms(model, edges, max_d2) : result.rms_before;
   result.rotation = R_total.cast<Scalar>();
   result.translation = t_total.cast<Scalar>();
   return result;

@@ -26,22 +26,31 @@ struct TrackerSettings {
   Eigen::Matrix<Scalar, 3, 3> camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Vec3<Scalar> camera_translation = Vec3<Scalar>::Zero();  ///< t of the camera pose
   EdgeDetectorSettings<Scalar> edges;  ///< edge detector (table plane in the camera frame)
-  Scalar range =
-      Scalar(0.035);        ///< edge points farther than this from every model point are ignored
-  IcpSettings<Scalar> icp;  ///< reverse ICP (max_distance defaults to `range`)
-  bool use_icp = true;      ///< run reverse ICP
-  /// The ICP motion is kept only when it reduces the RMS edge distance to at most this
-  /// fraction of its value before...
-  Scalar icp_min_improvement = Scalar(1);
-  /// ...and rotates by at most this angle (radians) in one frame. The defaults keep every
-  /// motion that does not increase the residual; on the simulated `lift` 0.6 lowers the
-  /// boundary error from 32 to 19 mm, on `cap` it raises it from 47 to 184 mm.
+  /// Edge points farther than this from every model point are ignored (m). Larger ranges
+  /// let the ends of a flat opening be pulled along the outline of the cloth beyond it.
+  Scalar range = Scalar(0.025);
+  /// Reverse ICP. Its `max_distance` <= 0 means `range`; by default the rounds shrink the
+  /// outlier distance from `range` to 1 cm (`final_max_distance`).
+  IcpSettings<Scalar> icp = [] {
+    IcpSettings<Scalar> s;
+    s.max_distance = Scalar(0);
+    s.final_max_distance = Scalar(0.01);
+    return s;
+  }();
+  bool use_icp = true;  ///< run reverse ICP
+  /// The ICP motion is kept only when it reduces the truncated RMS edge distance to at most
+  /// this fraction of its value before (a motion that explains the edges only marginally
+  /// better is mostly noise: on a garment lying still it walks the model away)...
+  Scalar icp_min_improvement = Scalar(0.8);
+  /// ...and rotates by at most this angle (radians) in one frame.
   Scalar icp_max_rotation = Scalar(EIGEN_PI);
   bool use_voronoi = true;            ///< run the Voronoi step
   Scalar voronoi_gain = Scalar(0.5);  ///< Voronoi step gain in [0, 1]
   /// Constant-velocity prediction: before the vision step every opening is shifted by the
-  /// motion of its centre in the previous frame (times this factor; 0 = off).
-  Scalar prediction = Scalar(1);
+  /// motion of its centre in the previous frame (times this factor; 0 = off). Off by
+  /// default: with sensor noise it feeds every spurious motion of a still opening into the
+  /// next frame, and on the simulated scenes it did not pay for that on moving ones.
+  Scalar prediction = Scalar(0);
   int min_edge_points = 8;    ///< fewer edge points: the opening is not moved by vision
   int max_edge_points = 600;  ///< more: a regular subsample is used (bounds the cost)
   /// An object closer to the camera than a model point by more than this crosses its view ray.

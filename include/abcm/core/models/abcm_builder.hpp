@@ -3,6 +3,7 @@
 /// @brief Builds the paper's constraint set for one opening (Sec. IV).
 #pragma once
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "../constraints/angle.hpp"
@@ -73,7 +74,8 @@ using AbcmSolver =
 /// order (even segments, then odd ones) and angle constraints (C2, Eq. 5) at
 /// every vertex in three-colour order, so that consecutive projections touch
 /// different points; minimum distances
-/// between all non-adjacent pairs; one planarity constraint (C4, Eq. 15); one
+/// between all non-adjacent pairs (`min_distance_factor` times the mean segment, or the
+/// pair's initial distance when that is smaller); one planarity constraint (C4, Eq. 15); one
 /// writhe constraint (C3, Eq. 13, |Wr| <= max_writhe). A kind
 /// the solver does not hold is skipped.
 /// @throws std::invalid_argument for parameters out of range.
@@ -121,8 +123,11 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
       for (Index i = 0; i < n; ++i)
         for (Index j = i + 2; j < n; ++j) {
           if (i == 0 && j == n - 1) continue;  // adjacent across the seam
-          solver.add(MinDistanceConstraint<Scalar>{
-              {bc.particle(i), bc.particle(j)}, dmin, params.min_distance_settings});
+          // never farther apart than the initial shape has them: a flattened opening (front
+          // and back rims a cloth thickness apart) must not be pushed open by its guard
+          const Index a = bc.particle(i), b = bc.particle(j);
+          const Scalar d = std::min(dmin, Scalar((x.col(a) - x.col(b)).norm()));
+          solver.add(MinDistanceConstraint<Scalar>{{a, b}, d, params.min_distance_settings});
         }
     }
   }
