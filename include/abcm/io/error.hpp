@@ -49,20 +49,33 @@ constexpr std::uint64_t max_file_bytes() {
   return std::uint64_t(1) << 32;
 }
 
-/// @brief Reads a whole file into memory.
+/// @brief Reads a whole file into a byte container (std::vector<std::uint8_t> or std::string).
 /// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
-inline std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+template <class Bytes>
+Bytes read_file_as(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError(path, "cannot open the file for reading");
   const std::streamoff size = in.tellg();
   if (size < 0) throw IoError(path, "cannot determine the file size");
   if (static_cast<std::uint64_t>(size) > max_file_bytes())
     throw IoError(path, "file too large (" + std::to_string(size) + " bytes)");
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  Bytes bytes(static_cast<std::size_t>(size), 0);
   in.seekg(0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
     throw IoError(path, "read error");
   return bytes;
+}
+
+/// @brief Reads a whole file into memory.
+/// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
+inline std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+  return read_file_as<std::vector<std::uint8_t>>(path);
+}
+
+/// @brief Reads a whole text file (JSON, YAML) into memory.
+/// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
+inline std::string read_file_text(const std::string& path) {
+  return read_file_as<std::string>(path);
 }
 
 /// @brief Writes bytes to a file, replacing it.

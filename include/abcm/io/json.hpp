@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "../core/config.hpp"
+#include "detail/text.hpp"
 #include "error.hpp"
 
 namespace abcm {
@@ -701,23 +702,13 @@ class JsonParser {
       while (digit(pos_))
         ++pos_;
     }
+    const std::string_view token = text_.substr(start, pos_ - start);
     double d = 0;
-    const char* first = text_.data() + start;
-    const auto r = std::from_chars(first, text_.data() + pos_, d);
-    if (r.ec == std::errc::result_out_of_range) {
-      // Underflow to a subnormal or zero is harmless; overflow is not representable.
-      bool nonzero_mantissa = false;
-      for (const char* p = first; p != text_.data() + pos_ && *p != 'e' && *p != 'E'; ++p)
-        nonzero_mantissa = nonzero_mantissa || (*p >= '1' && *p <= '9');
-      const std::size_t epos = text_.find_first_of("eE", start);
-      const bool negative_exp =
-          epos != std::string_view::npos && epos < pos_ && text_[epos + 1] == '-';
-      if (!nonzero_mantissa || negative_exp) return 0.0;
-      fail_at(start, "number out of range: " + std::string(text_.substr(start, pos_ - start)));
-    }
-    if (r.ec != std::errc() || r.ptr != text_.data() + pos_)
-      fail_at(start, "invalid number: " + std::string(text_.substr(start, pos_ - start)));
-    return d;
+    const detail::DecimalParse r = detail::parse_decimal(token, d);
+    if (r == detail::DecimalParse::overflow)
+      fail_at(start, "number out of range: " + std::string(token));
+    if (r == detail::DecimalParse::invalid) fail_at(start, "invalid number: " + std::string(token));
+    return d;  // underflow to a subnormal or zero is harmless
   }
 
   std::string_view text_;
@@ -737,9 +728,7 @@ inline Json parse_json(std::string_view text, const std::string& source = "<stri
 
 /// @brief Reads and parses a JSON file. @throws IoError / JsonError naming the file.
 inline Json read_json(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return parse_json(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-                    path);
+  return parse_json(detail::read_file_text(path), path);
 }
 
 /// @brief Writes a JSON file (pretty with `indent` spaces, compact if indent < 0), ending

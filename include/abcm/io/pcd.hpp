@@ -27,6 +27,7 @@
 
 #include "../core/config.hpp"
 #include "detail/lzf.hpp"
+#include "detail/text.hpp"
 #include "error.hpp"
 #include "point_cloud.hpp"
 
@@ -127,33 +128,9 @@ inline double pcd_element(const std::uint8_t* p, const PcdField& f) {
   return double(std::int64_t(bits << shift) >> shift);
 }
 
-inline std::vector<std::string_view> pcd_tokens(std::string_view line) {
-  std::vector<std::string_view> t;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r'))
-      ++i;
-    const std::size_t s = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r')
-      ++i;
-    if (i > s) t.push_back(line.substr(s, i - s));
-  }
-  return t;
-}
-
-inline bool pcd_parse_int(std::string_view s, long long& v) {
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
+/// A PCD number: a whole token, finite or `inf`/`nan`, not out of range.
 inline bool pcd_parse_double(std::string_view s, double& v) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec == std::errc::result_out_of_range) {
-    v = 0.0;  // underflow or overflow of a denormal/huge value; treat as invalid only if huge
-    return false;
-  }
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+  return parse_decimal(s, v) == DecimalParse::ok;
 }
 
 /// Parses the header; data_offset is set to the first byte after the DATA line.
@@ -161,30 +138,21 @@ inline PcdHeader pcd_parse_header(const std::uint8_t* data, std::size_t size,
                                   const std::string& source) {
   PcdHeader h;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  std::size_t pos = 0;
-  int line_no = 0;
+  TextLines lines(text);
   bool have[8] = {false, false, false, false, false, false, false, false};  // keyword seen
   enum { kVersion, kFields, kSize, kType, kCount, kWidth, kHeight, kPoints };
   std::vector<std::string_view> sizes, types, counts;
   bool have_viewpoint = false;
   constexpr std::size_t max_header = std::size_t(1) << 20;
   for (;;) {
-    if (pos >= size || pos > max_header)
-      throw IoError(source, pos > max_header
-                                ? "PCD header longer than 1 MiB (not a PCD file?)"
-                                : "PCD header has no DATA line (truncated or not a PCD file)");
-    std::size_t end = text.find('\n', pos);
-    const bool last = end == std::string_view::npos;
-    if (last) end = size;
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = last ? size : end + 1;
-    ++line_no;
-    const std::string where = "PCD header line " + std::to_string(line_no) + ": ";
-    for (const char c : line)
-      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') ||
-          static_cast<unsigned char>(c) >= 0x7f)
-        throw IoError(source, where + "binary garbage in the header (not a PCD file?)");
-    const std::vector<std::string_view> t = pcd_tokens(line);
+    const bool too_long = lines.offset() > max_header;
+    if (too_long || !lines.next())
+      throw IoError(source, too_long ? "PCD header longer than 1 MiB (not a PCD file?)"
+                                     : "PCD header has no DATA line (truncated or not a PCD file)");
+    const std::string where = "PCD header line " + std::to_string(lines.number()) + ": ";
+    if (has_control_bytes(lines.line(), true))
+      throw IoError(source, where + "binary garbage in the header (not a PCD file?)");
+    const std::vector<std::string_view> t = split_tokens(lines.line());
     if (t.empty() || t[0].front() == '#') continue;
     const std::string_view key = t[0];
     const std::size_t n = t.size() - 1;
@@ -195,7 +163,7 @@ inline PcdHeader pcd_parse_header(const std::uint8_t* data, std::size_t size,
     };
     auto parse_count = [&](std::string_view s, long long lo, long long hi) {
       long long v = 0;
-      if (!pcd_parse_int(s, v) || v < lo || v > hi)
+      if (!parse_integer(s, v) || v < lo || v > hi)
         throw IoError(source,
                       where + "invalid " + std::string(key) + " value '" + std::string(s) + "'");
       return v;
@@ -244,7 +212,7 @@ inline PcdHeader pcd_parse_header(const std::uint8_t* data, std::size_t size,
       } else {
         throw IoError(source, where + "unknown DATA encoding '" + std::string(t[1]) + "'");
       }
-      h.data_offset = pos;
+      h.data_offset = lines.offset();
       break;
     } else {
       throw IoError(source, where + "unknown PCD header keyword '" +
@@ -261,7 +229,7 @@ inline PcdHeader pcd_parse_header(const std::uint8_t* data, std::size_t size,
   for (std::size_t i = 0; i < nf; ++i) {
     PcdField& f = h.fields[i];
     long long s = 0, c = 1;
-    if (!pcd_parse_int(sizes[i], s) || (s != 1 && s != 2 && s != 4 && s != 8))
+    if (!parse_integer(sizes[i], s) || (s != 1 && s != 2 && s != 4 && s != 8))
       throw IoError(source,
                     "PCD header: invalid SIZE '" + std::string(sizes[i]) + "' of field " + f.name);
     f.size = int(s);
@@ -272,7 +240,7 @@ inline PcdHeader pcd_parse_header(const std::uint8_t* data, std::size_t size,
     if (f.type == 'F' && f.size != 4 && f.size != 8)
       throw IoError(source,
                     "PCD header: field " + f.name + " has TYPE F with SIZE " + std::to_string(s));
-    if (have[kCount] && (!pcd_parse_int(counts[i], c) || c < 1 || c > 1 << 20))
+    if (have[kCount] && (!parse_integer(counts[i], c) || c < 1 || c > 1 << 20))
       throw IoError(
           source, "PCD header: invalid COUNT '" + std::string(counts[i]) + "' of field " + f.name);
     f.count = int(c);
@@ -440,22 +408,16 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
                               std::to_string(total) + " values (truncated?)");
   allocate();
   const std::string_view text(reinterpret_cast<const char*>(body), available);
-  std::size_t pos = 0;
+  TextLines lines(text);
   std::vector<std::string_view> tok;
   for (std::size_t i = 0; i < n; ++i) {
     // Next non-empty line.
-    std::string_view line;
-    for (;;) {
-      if (pos >= text.size())
+    do {
+      if (!lines.next())
         throw IoError(source, "PCD ascii data ends after " + std::to_string(i) + " of " +
                                   std::to_string(n) + " points (truncated?)");
-      std::size_t end = text.find('\n', pos);
-      if (end == std::string_view::npos) end = text.size();
-      line = text.substr(pos, end - pos);
-      pos = end + 1;
-      tok = pcd_tokens(line);
-      if (!tok.empty()) break;
-    }
+      tok = split_tokens(lines.line());
+    } while (tok.empty());
     if (tok.size() != total)
       throw IoError(source, "PCD ascii point " + std::to_string(i) + " has " +
                                 std::to_string(tok.size()) + " values, expected " +
@@ -483,7 +445,7 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
       const std::string_view s = tok[first[std::size_t(ic)]];
       long long iv = 0;
       std::uint32_t c = 0;
-      if (pcd_parse_int(s, iv) && iv >= 0 && iv <= 0xffffffffLL) {
+      if (parse_integer(s, iv) && iv >= 0 && iv <= 0xffffffffLL) {
         c = std::uint32_t(iv);
       } else {
         double d = 0;

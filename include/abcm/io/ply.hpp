@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "../core/config.hpp"
+#include "detail/text.hpp"
 #include "error.hpp"
 #include "point_cloud.hpp"
 
@@ -178,16 +179,11 @@ class PlyCursor {
       ++pos_;
     if (pos_ == start)
       throw IoError(source_, std::string("PLY data ends while reading ") + what + " (truncated?)");
-    const char* b = reinterpret_cast<const char*>(data_ + start);
-    const char* e = reinterpret_cast<const char*>(data_ + pos_);
+    const std::string_view token(reinterpret_cast<const char*>(data_ + start), pos_ - start);
     double v = 0;
-    if (*b == '+') ++b;
-    const auto r = std::from_chars(b, e, v);
-    if (r.ec != std::errc() || r.ptr != e)
+    if (parse_decimal(token, v) != DecimalParse::ok)
       throw IoError(source_, std::string("PLY ascii data: invalid number '") +
-                                 std::string(reinterpret_cast<const char*>(data_ + start),
-                                             std::min<std::size_t>(pos_ - start, 32)) +
-                                 "' in " + what);
+                                 std::string(token.substr(0, 32)) + "' in " + what);
     if (t.is_float && t.size == 4) v = double(float(v));  // the property's precision
     if (!t.is_float && (std::floor(v) != v))
       throw IoError(
@@ -210,20 +206,6 @@ inline std::string ply_number_text(double v) {
   return std::string(buf, r.ptr);
 }
 
-inline std::vector<std::string_view> ply_tokens(std::string_view line) {
-  std::vector<std::string_view> t;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r'))
-      ++i;
-    const std::size_t s = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r')
-      ++i;
-    if (i > s) t.push_back(line.substr(s, i - s));
-  }
-  return t;
-}
-
 template <class Scalar>
 Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::string& source) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -232,27 +214,21 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
   std::vector<PlyElement> elements;
   PlyFormat format = PlyFormat::ascii;
   bool have_format = false;
-  std::size_t pos = 0, body = 0;
-  int line_no = 0;
+  std::size_t body = 0;
+  TextLines lines(text);
   constexpr std::size_t max_header = std::size_t(1) << 20;
   for (;;) {
-    if (pos >= size || pos > max_header)
+    if (lines.offset() > max_header || !lines.next())
       throw IoError(source, "PLY header has no end_header line (truncated?)");
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = size;
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    const std::string where = "PLY header line " + std::to_string(line_no) + ": ";
-    for (const char c : line)
-      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r'))
-        throw IoError(source, where + "binary garbage in the header");
-    const std::vector<std::string_view> t = ply_tokens(line);
-    if (line_no == 1 || t.empty()) continue;  // "ply"
+    const std::string where = "PLY header line " + std::to_string(lines.number()) + ": ";
+    if (has_control_bytes(lines.line(), false))
+      throw IoError(source, where + "binary garbage in the header");
+    const std::vector<std::string_view> t = split_tokens(lines.line());
+    if (lines.number() == 1 || t.empty()) continue;  // "ply"
     const std::string_view key = t[0];
     if (key == "comment" || key == "obj_info") continue;
     if (key == "end_header") {
-      body = std::min(pos, size);
+      body = lines.offset();
       break;
     }
     if (key == "format") {
@@ -272,9 +248,7 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
     } else if (key == "element") {
       long long count = -1;
       if (t.size() != 3) throw IoError(source, where + "expected 'element <name> <count>'");
-      const auto r = std::from_chars(t[2].data(), t[2].data() + t[2].size(), count);
-      if (r.ec != std::errc() || r.ptr != t[2].data() + t[2].size() || count < 0 ||
-          count > (1LL << 31))
+      if (!parse_integer(t[2], count) || count < 0 || count > (1LL << 31))
         throw IoError(source, where + "invalid element count '" + std::string(t[2]) + "'");
       for (const PlyElement& e : elements)
         if (e.name == t[1]) throw IoError(source, where + "duplicate element " + std::string(t[1]));

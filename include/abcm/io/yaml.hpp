@@ -25,6 +25,7 @@
 #include <system_error>
 #include <vector>
 
+#include "detail/text.hpp"
 #include "error.hpp"
 #include "json.hpp"
 
@@ -281,13 +282,16 @@ class YamlParser {
       ++pos;
       Json::Array items;
       Json::Object members;
-      for (;;) {
+      auto skip_to_next = [&] {  // the next item, ',' or the closing bracket on this line
         while (pos < s.size() && s[pos] == ' ')
           ++pos;
         if (pos >= s.size())
           fail(line, c0,
                std::string("unterminated flow ") + (c == '[' ? "sequence" : "mapping") +
                    " (multi-line flow collections are not supported)");
+      };
+      for (;;) {
+        skip_to_next();
         if (s[pos] == close) {
           ++pos;
           break;
@@ -308,12 +312,7 @@ class YamlParser {
             if (m.first == name) fail(line, kc, "duplicate key \"" + name + "\"");
           members.emplace_back(name, std::move(value));
         }
-        while (pos < s.size() && s[pos] == ' ')
-          ++pos;
-        if (pos >= s.size())
-          fail(line, c0,
-               std::string("unterminated flow ") + (c == '[' ? "sequence" : "mapping") +
-                   " (multi-line flow collections are not supported)");
+        skip_to_next();
         if (s[pos] == ',') {
           ++pos;
         } else if (s[pos] != close) {
@@ -430,12 +429,12 @@ class YamlParser {
       number = exp > 0;
     }
     if (number && i == t.size()) {
-      const char* b = t.data() + (t[0] == '+' ? 1 : 0);
+      const std::string_view text(t);
       double v = 0;
-      const auto r = std::from_chars(b, t.data() + t.size(), v);
-      if (r.ec == std::errc() && r.ptr == t.data() + t.size()) return Json(v);
-      if (r.ec == std::errc() && *(r.ptr) == '.' && r.ptr + 1 == t.data() + t.size())
-        return Json(v);  // "1."
+      if (detail::parse_decimal(text, v) == detail::DecimalParse::ok ||
+          (text.back() == '.' &&  // "1."
+           detail::parse_decimal(text.substr(0, text.size() - 1), v) == detail::DecimalParse::ok))
+        return Json(v);
     }
     return Json(t);
   }
@@ -454,9 +453,7 @@ inline Json parse_yaml(std::string_view text, const std::string& source = "<yaml
 
 /// @brief Reads a YAML file of the supported subset. @throws IoError / JsonError naming the file.
 inline Json read_yaml(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return parse_yaml(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-                    path);
+  return parse_yaml(detail::read_file_text(path), path);
 }
 
 }  // namespace io
