@@ -229,11 +229,7 @@ int run_dress(const std::vector<std::string>& args) {
                                                          {"grasps", task.grasps()},
                                                          {"failures_detected", task.failures()},
                                                          {"attempts", list}});
-  std::FILE* out = std::fopen((opt.out_dir + "/dress.json").c_str(), "w");
-  if (!out) throw std::runtime_error("cannot write " + opt.out_dir + "/dress.json");
-  std::fputs(summary.dump(2).c_str(), out);
-  std::fputs("\n", out);
-  std::fclose(out);
+  abcm::io::write_json(opt.out_dir + "/dress.json", summary);
   std::printf(
       "dressing task %s after %d grasp(s), %d failure(s) detected; wrote %s/dress.svg "
       "and %s/dress.json\n",

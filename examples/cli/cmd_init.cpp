@@ -162,11 +162,7 @@ int run_init(const std::vector<std::string>& args) {
                                               {"openings", openings},
                                               {"skeleton", skeleton}});
   if (!out_path.empty()) {
-    std::FILE* f = std::fopen(out_path.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + out_path);
-    std::fputs(result.dump(2).c_str(), f);
-    std::fputs("\n", f);
-    std::fclose(f);
+    abcm::io::write_json(out_path, result);
     std::printf("wrote %s\n", out_path.c_str());
   }
   return 0;
