@@ -19,6 +19,14 @@
 
 namespace abcm::cli {
 
+/// @brief The simulated sensor named `name` ("oblique" or "overhead").
+/// @throws std::invalid_argument for another name.
+inline sim::Camera<double> camera_from_name(const std::string& name) {
+  if (name == "oblique") return sim::Camera<double>::kinect_oblique();
+  if (name == "overhead") return sim::Camera<double>::kinect_above_table();
+  throw std::invalid_argument("unknown camera '" + name + "' (oblique, overhead)");
+}
+
 /// Options of one simulated tracking run.
 struct TrackOptions {
   std::string category = "pants";      ///< garment category
@@ -35,6 +43,10 @@ struct TrackOptions {
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
   bool use_mask = true;
+  bool slip = false;  ///< `dress`: the grasp lets go (sim::ScenarioOptions::slip)
+  /// The simulated sensor: "oblique" (sim::Camera::kinect_oblique(), the view of the real
+  /// Kinect recordings) or "overhead" (sim::Camera::kinect_above_table()).
+  std::string camera = "overhead";
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
   /// Optional change of the garment model's parameters before the run.
@@ -111,12 +123,14 @@ inline perception::TrackerSettings<double> tracker_settings(const sim::Camera<do
 
 /// Metrics of one opening in one frame.
 struct OpeningMetrics {
-  double error_mm = 0;       ///< boundary error (mean of the two directed mean distances)
-  double s = 0, s_true = 0;  ///< relative opening size (Eq. 26) of model and truth
-  double writhe = 0;         ///< writhe of the model polygon
-  bool occluded = false;     ///< not moved by vision this frame
-  bool injected = false;     ///< an occluder was placed in front of it this frame
-  int edge_points = 0;       ///< edge points used
+  double error_mm = 0;        ///< boundary error (mean of the two directed mean distances)
+  double s = 0, s_true = 0;   ///< relative opening size (Eq. 26) of model and truth
+  double writhe = 0;          ///< writhe of the model polygon
+  bool occluded = false;      ///< not moved by vision this frame
+  bool injected = false;      ///< an occluder was placed in front of it this frame
+  int edge_points = 0;        ///< edge points used
+  bool icp_accepted = false;  ///< the reverse ICP motion was kept
+  int free_space_moved = 0;   ///< model points moved out of observed free space
 };
 
 /// Metrics of one frame.
@@ -171,6 +185,8 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   sim::ScenarioOptions<double> so;
   so.noise.enabled = opt.noise;
   so.show_hand = opt.show_hand;
+  so.slip = opt.slip;
+  so.camera = camera_from_name(opt.camera);
   sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, so);
   auto frame = scenario.render();
   GarmentParameters<double> params = garment_parameters(opt.config);
@@ -223,6 +239,8 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
       om.occluded = d.openings[k].occluded;
       om.injected = occl && k == target;
       om.edge_points = d.openings[k].edge_points;
+      om.icp_accepted = d.openings[k].icp_accepted;
+      om.free_space_moved = d.openings[k].free_space_moved;
       err_sum += om.error_mm;
       s_err_sum += std::abs(om.s - om.s_true);
       sum.error_max = std::max(sum.error_max, om.error_mm);
@@ -279,7 +297,9 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                                       {"writhe", o.writhe},
                                       {"occluded", o.occluded},
                                       {"occluder", o.injected},
-                                      {"edge_points", o.edge_points}}));
+                                      {"edge_points", o.edge_points},
+                                      {"icp_accepted", o.icp_accepted},
+                                      {"free_space_moved", o.free_space_moved}}));
     }
     frames.push_back(io::Json::object({{"frame", fm.frame},
                                        {"ms", fm.ms},

@@ -214,3 +214,37 @@ TEST_CASE("tracker: NaN clouds and a fully occluded opening leave the model unch
   CHECK(d2.openings[0].occluded_points == 32);
   CHECK((garment.store().positions() - before).cwiseAbs().maxCoeff() < 1e-9);
 }
+
+TEST_CASE("tracker: free space brings down an opening the camera sees through",
+          "[perception][tracker]") {
+  // The rim's cloth has fallen away: the model hangs 12 cm above an empty table. No edges
+  // are within range, but every model point has the table behind it.
+  const Eigen::Vector3d c(0.0, 0.0, 0.98);
+  const double table = 1.1;
+  const auto xyzf = abcm_test::render({}, table, 640, 480, 0.0015, 5);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> xyz = xyzf.cast<double>();
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(xyz, 640, 480);
+  auto run = [&](double margin, int frames) {
+    auto garment = rim_garment(0.08, c);
+    ap::TrackerSettings<double> s;
+    s.free_space_margin = margin;
+    ap::Tracker<double> tracker(s);
+    int moved = 0;
+    for (int f = 0; f < frames; ++f) {
+      const auto& d = tracker.track(garment, cloud);
+      CHECK(d.openings[0].edge_points < s.min_edge_points);
+      moved += d.openings[0].free_space_moved;
+    }
+    CHECK(garment.store().positions().allFinite());
+    return std::make_pair(abcm::mean_point(garment.opening_points(0)).z(), moved);
+  };
+  const auto [z_off, moved_off] = run(0.0, 6);
+  CHECK(moved_off == 0);
+  CHECK(z_off == Approx(c.z()).margin(1e-9));
+  const auto [z_on, moved_on] = run(0.02, 6);
+  CHECK(moved_on > 0);
+  // half way per frame (the skeleton, still up, holds it back a little): at least 8 of the
+  // 12 cm after 6 frames, and never behind the table
+  CHECK(z_on > c.z() + 0.08);
+  CHECK(z_on < table + 1e-6);
+}

@@ -44,8 +44,17 @@ struct TrackerSettings {
   Scalar icp_min_improvement = Scalar(0.8);
   /// ...and rotates by at most this angle (radians) in one frame.
   Scalar icp_max_rotation = Scalar(EIGEN_PI);
-  bool use_voronoi = true;            ///< run the Voronoi step
-  Scalar voronoi_gain = Scalar(0.5);  ///< Voronoi step gain in [0, 1]
+  /// Free-space step (not in the paper; 0 = off): a model point the camera sees through -
+  /// every valid pixel within `free_space_window` of its projection shows a surface farther
+  /// than the point by more than this (m) - cannot be on the garment, and moves along its
+  /// view ray toward the nearest of those surfaces (by `free_space_gain` of the way). It is
+  /// what brings an opening down when the garment falls: the fallen rim leaves no edges
+  /// within `range` of the model, but the table is seen right through the model's points.
+  Scalar free_space_margin = Scalar(0.02);
+  Scalar free_space_gain = Scalar(0.5);  ///< fraction of the way to the surface, in (0, 1]
+  int free_space_window = 2;             ///< half width (pixels) of the window checked
+  bool use_voronoi = true;               ///< run the Voronoi step
+  Scalar voronoi_gain = Scalar(0.5);     ///< Voronoi step gain in [0, 1]
   /// Constant-velocity prediction: before the vision step every opening is shifted by the
   /// motion of its centre in the previous frame (times this factor; 0 = off). Off by
   /// default: with sensor noise it feeds every spurious motion of a still opening into the
@@ -80,6 +89,7 @@ struct OpeningDiagnostics {
   Scalar icp_rms_after = Scalar(0);   ///< ... after ICP (m; = before when rejected)
   bool icp_accepted = false;          ///< the ICP motion was kept
   int voronoi_moved = 0;              ///< model points moved by the Voronoi step
+  int free_space_moved = 0;           ///< model points moved out of observed free space
 };
 
 /// @brief Per-frame diagnostics of a Tracker.
@@ -117,6 +127,9 @@ class Tracker {
         !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
         !(s.icp_min_improvement > Scalar(0)) || !(s.icp_max_rotation >= Scalar(0)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
+        !(s.free_space_margin >= Scalar(0)) ||
+        !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
+        s.free_space_window < 0 || s.free_space_window > 16 ||
         !(s.occlusion_min_fraction >= Scalar(0) && s.occlusion_min_fraction <= Scalar(1)) ||
         !(s.intrinsics.fx > Scalar(0)) || !(s.intrinsics.fy > Scalar(0)) ||
         !s.camera_rotation.allFinite() || !s.camera_translation.allFinite())
@@ -214,7 +227,7 @@ class Tracker {
     diag_.edge_pixels = detector_.edge_count();
     const auto t1 = clock::now();
 
-    // 3. per opening: edge points in range, reverse ICP, Voronoi step
+    // 3. per opening: edge points in range, reverse ICP, Voronoi step, free space
     const Scalar range2 = settings_.range * settings_.range;
     IcpSettings<Scalar> icp = settings_.icp;
     if (!(icp.max_distance > Scalar(0))) icp.max_distance = settings_.range;
@@ -239,31 +252,40 @@ class Tracker {
         edge_buffer_.col(m++) = q;
       }
       od.edge_points = m;
-      if (m < settings_.min_edge_points) continue;
-      const auto E = edge_buffer_.leftCols(m);
-      if (settings_.use_icp) {
-        if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
-        backup_.leftCols(P.cols()) = P;
-        const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
-        od.icp_rms_before = res.rms_before;
-        od.icp_rms_after = res.rms_after;
-        // A rigid motion that does not explain the edges clearly better (edges of several
-        // structures, a partly visible rim) is rejected: the Voronoi step alone follows them.
-        const Scalar angle = Eigen::AngleAxis<Scalar>(res.rotation).angle();
-        const bool accept = res.moved &&
-                            res.rms_after <= settings_.icp_min_improvement * res.rms_before &&
-                            angle <= settings_.icp_max_rotation;
-        if (!accept) {
-          P = backup_.leftCols(P.cols());
-          od.icp_rms_after = od.icp_rms_before;
+      bool voronoi_ran = false;
+      if (m >= settings_.min_edge_points) {
+        const auto E = edge_buffer_.leftCols(m);
+        if (settings_.use_icp) {
+          if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
+          backup_.leftCols(P.cols()) = P;
+          const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
+          od.icp_rms_before = res.rms_before;
+          od.icp_rms_after = res.rms_after;
+          // A rigid motion that does not explain the edges clearly better (edges of several
+          // structures, a partly visible rim) is rejected: the Voronoi step alone follows them.
+          const Scalar angle = Eigen::AngleAxis<Scalar>(res.rotation).angle();
+          const bool accept = res.moved &&
+                              res.rms_after <= settings_.icp_min_improvement * res.rms_before &&
+                              angle <= settings_.icp_max_rotation;
+          if (!accept) {
+            P = backup_.leftCols(P.cols());
+            od.icp_rms_after = od.icp_rms_before;
+          }
+          od.icp_accepted = accept;
+          od.moved = od.moved || accept;
         }
-        od.icp_accepted = accept;
-        od.moved = od.moved || accept;
+        if (settings_.use_voronoi) {
+          od.voronoi_moved =
+              int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
+          od.moved = od.moved || od.voronoi_moved > 0;
+          voronoi_ran = true;
+        }
       }
-      if (settings_.use_voronoi) {
-        od.voronoi_moved =
-            int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
-        od.moved = od.moved || od.voronoi_moved > 0;
+      if (settings_.free_space_margin > Scalar(0)) {
+        // only points without edges of their own: an edge is positive evidence
+        od.free_space_moved =
+            free_space_step(P, cloud, voronoi_ran ? voronoi_.counts.data() : nullptr);
+        od.moved = od.moved || od.free_space_moved > 0;
       }
     }
     const auto t2 = clock::now();
@@ -302,6 +324,42 @@ class Tracker {
     if (!(d2 <= range2)) return false;
     if (out) *out = q;
     return true;
+  }
+
+  // The free-space step for the model points P (model frame) of one opening, skipping the
+  // points with a non-zero `edge_counts` entry (when given); returns the number moved.
+  template <class DP, class Cloud>
+  int free_space_step(Eigen::MatrixBase<DP>& P, const Cloud& cloud, const int* edge_counts) const {
+    const Eigen::Matrix<Scalar, 3, 3>& R = settings_.camera_rotation;
+    const Vec3<Scalar>& t = settings_.camera_translation;
+    const auto& K = settings_.intrinsics;
+    const int W = int(cloud.width()), H = int(cloud.height()), r = settings_.free_space_window;
+    int moved = 0;
+    for (Index i = 0; i < P.cols(); ++i) {
+      if (edge_counts && edge_counts[i] > 0) continue;
+      const Vec3<Scalar> pc = R.transpose() * (Vec3<Scalar>(P.col(i)) - t);
+      Scalar u, v;
+      if (!K.project(pc, u, v)) continue;
+      const int ui = int(std::lround(u)), vi = int(std::lround(v));
+      if (ui - r < 0 || vi - r < 0 || ui + r >= W || vi + r >= H) continue;
+      // the nearest surface seen around the projection; any missing or nearer pixel vetoes
+      Scalar nearest = std::numeric_limits<Scalar>::infinity();
+      bool through = true;
+      for (int y = vi - r; y <= vi + r && through; ++y)
+        for (int x = ui - r; x <= ui + r; ++x) {
+          const Scalar z = Scalar(cloud.point(x, y)(2));
+          if (!(z > pc(2) + settings_.free_space_margin)) {  // NaN (no depth) vetoes too
+            through = false;
+            break;
+          }
+          nearest = std::min(nearest, z);
+        }
+      if (!through) continue;
+      const Scalar scale = Scalar(1) + settings_.free_space_gain * (nearest - pc(2)) / pc(2);
+      P.col(i) = R * (pc * scale) + t;
+      ++moved;
+    }
+    return moved;
   }
 
   TrackerSettings<Scalar> settings_;

@@ -62,6 +62,17 @@ struct Camera {
     return c;
   }
 
+  /// @brief A Kinect looking down at the table obliquely, as a robot's head or a sensor on a
+  /// stand does: 0.71 m above the table and 0.69 m in front of its centre, looking at the
+  /// centre (44 degrees from vertical, 0.99 m away). This is the view of the real recording
+  /// `../shared/data/kinect/grabber_frame_0.pcd` (table plane 0.71 m from the sensor, its
+  /// normal 44 degrees from the optical axis). A garment hanging from a grasp shows its
+  /// openings from the side, where the near-overhead view sees only its top.
+  static Camera kinect_oblique() {
+    return look_at(Vec3<Scalar>(Scalar(0), Scalar(-0.69), Scalar(0.71)), Vec3<Scalar>::Zero(),
+                   Vec3<Scalar>(Scalar(0), Scalar(1), Scalar(0)), Intrinsics<Scalar>::kinect_v1());
+  }
+
   /// @brief The default simulated Kinect: 0.9 m above the table, 0.33 m in front of the
   /// table centre, looking at the centre (about 20 degrees from vertical).
   static Camera kinect_above_table() {
