@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../core/geometry/polygon.hpp"
+#include "detail/edge_kernels.hpp"
 #include "detail/worker.hpp"
 #include "organized_cloud.hpp"
 
@@ -167,19 +168,24 @@ class EdgeDetector {
     if (offsets_.size() < count + 1) offsets_.resize(count + 1);
     offsets_[0] = 0;
     const int m1 = settings_.max_step, m2 = 2 * settings_.max_step + 2, sm = settings_.smoothing;
+    const std::size_t ring = std::size_t(2 * sm + 1) * std::size_t(width_);
+    for (auto& s : scratch_)
+      s.fit(ring, std::size_t(width_));
     for (std::size_t r = 0; r < count; ++r) {
       const PixelRect e = clip(rects[r], 0);
       rects_[r] = e;
       if (!e.empty()) {
         const std::size_t area = std::size_t(e.x1 - e.x0) * std::size_t(e.y1 - e.y0);
         if (edges_.size() < edge_count_ + area) edges_.resize(edge_count_ + area);
-        const PixelRect fetch_rect = clip(rects[r], m2 + 2 * sm),
-                        normal_rect = clip(rects[r], m1 + 1);
-        parallel_rows(fetch_rect, [&](int y, int x0, int x1) { fetch_row(cloud, y, x0, x1); });
-        parallel_rows(clip(rects[r], m2 + sm),
-                      [&](int y, int x0, int x1) { smooth_h_row(y, x0, x1); });
-        parallel_rows(clip(rects[r], m2), [&](int y, int x0, int x1) { smooth_v_row(y, x0, x1); });
-        parallel_rows(normal_rect, [&](int y, int x0, int x1) { normal_row(y, x0, x1); });
+        // margins: each pass computes what the next one reads around the rectangle
+        const PixelRect fetch = clip(rects[r], m2 + 2 * sm), sums = clip(rects[r], m2 + sm),
+                        smooth = clip(rects[r], m2), normals = clip(rects[r], m1 + 1);
+        parallel_rows(smooth, [&](int part, int y0, int y1) {
+          smooth_rows(cloud, scratch_[part], y0, y1, fetch, sums, smooth);
+        });
+        parallel_rows(normals, [&](int part, int y0, int y1) {
+          normal_rows(scratch_[part], y0, y1, normals.x0, normals.x1);
+        });
         edge_rows(rects[r]);
       }
       offsets_[r + 1] = edge_count_;
@@ -225,16 +231,37 @@ class EdgeDetector {
 
  private:
   static constexpr Scalar nan() { return std::numeric_limits<Scalar>::quiet_NaN(); }
+  using Mask = typename detail::EdgeKernels<Scalar>::Mask;
+  using Kernels = detail::EdgeKernels<Scalar>;
+
+  // Buffers of one thread: a ring of the 2 s + 1 fetched rows (and their horizontal sums)
+  // that the depth smoothing needs, and temporaries of one row.
+  struct Scratch {
+    std::vector<Scalar> rx, ry, rz, hs, hc;
+    std::vector<Scalar> r0, r1, r2;
+    std::vector<std::int32_t> steps;
+    std::vector<std::uint8_t> flags;
+    std::vector<Mask> m0, m1, m2;
+    void fit(std::size_t ring, std::size_t w) {
+      for (auto* b : {&rx, &ry, &rz, &hs, &hc})
+        if (b->size() < ring) b->resize(ring, nan());
+      for (auto* b : {&r0, &r1, &r2})
+        if (b->size() < w) b->resize(w, Scalar(0));
+      if (steps.size() < w) steps.resize(w, 1);
+      if (flags.size() < w) flags.resize(w, 0);
+      for (auto* b : {&m0, &m1, &m2})
+        if (b->size() < w) b->resize(w, 0);
+    }
+  };
 
   void resize(Index w, Index h) {
     if (w == width_ && h == height_) return;
     width_ = w;
     height_ = h;
     const std::size_t n = std::size_t(w * h);
-    for (auto* b : {&rx_, &ry_, &rz_, &x_, &y_, &z_, &nx_, &ny_, &nz_})
+    for (auto* b : {&x_, &y_, &z_, &nx_, &ny_, &nz_})
       b->assign(n, nan());
-    hs_.assign(n, Scalar(0));
-    hc_.assign(n, Scalar(0));
+    table_.assign(n, 0);
     labels_.assign(n, 0);
     axis_.assign(n, 0);
     score_.assign(n, Scalar(1));
@@ -250,99 +277,86 @@ class EdgeDetector {
     return c;
   }
 
+  // f(part, y0, y1) over the rows of r: two halves on two threads for large rectangles.
   template <class F>
   void parallel_rows(const PixelRect& r, F&& f) {
     if (r.empty()) return;
     const int rows = r.y1 - r.y0;
     if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
       const int mid = r.y0 + rows / 2;
-      auto job = [&](int part) {
-        const int a = part == 0 ? r.y0 : mid, b = part == 0 ? mid : r.y1;
-        for (int y = a; y < b; ++y)
-          f(y, r.x0, r.x1);
-      };
+      auto job = [&](int part) { f(part, part == 0 ? r.y0 : mid, part == 0 ? mid : r.y1); };
       worker_->run(job);
     } else {
-      for (int y = r.y0; y < r.y1; ++y)
-        f(y, r.x0, r.x1);
+      f(0, r.y0, r.y1);
     }
   }
 
+  // Row y of a ring buffer (2 s + 1 rows of the frame width).
+  Scalar* ring(std::vector<Scalar>& b, int y) const {
+    const int rows = 2 * settings_.smoothing + 1;
+    return b.data() + std::size_t(y % rows) * std::size_t(width_);
+  }
+
+  // Smoothed points of rows [y0, y1) (columns of `out`), fetching the rows they need.
   template <class Cloud>
-  void fetch_row(const Cloud& cloud, int y, int x0, int x1) {
-    const std::size_t base = std::size_t(y) * std::size_t(width_);
-    for (int x = x0; x < x1; ++x) {
+  void smooth_rows(const Cloud& cloud, Scratch& s, int y0, int y1, const PixelRect& fetch,
+                   const PixelRect& sums, const PixelRect& out) {
+    const int sm = settings_.smoothing, H = int(height_);
+    int next = std::max(0, y0 - sm);
+    for (int y = y0; y < y1; ++y) {
+      const int lo = std::max(0, y - sm), hi = std::min(H - 1, y + sm);
+      for (; next <= hi; ++next)
+        fetch_row(cloud, s, next, fetch.x0, fetch.x1, sums.x0, sums.x1);
+      smooth_v_row(s, y, lo, hi, out.x0, out.x1);
+    }
+  }
+
+  // Fetches row y (columns [fx0, fx1)) into the ring, NaN where invalid, and the
+  // depth-aware horizontal box sums and counts of columns [hx0, hx1).
+  template <class Cloud>
+  void fetch_row(const Cloud& cloud, Scratch& s, int y, int fx0, int fx1, int hx0, int hx1) {
+    Scalar *rx = ring(s.rx, y), *ry = ring(s.ry, y), *rz = ring(s.rz, y);
+    for (int x = fx0; x < fx1; ++x) {
       const Vec3<Scalar> p = cloud.point(x, y);
       const bool ok =
           std::isfinite(p(0)) && std::isfinite(p(1)) && p(2) > Scalar(0) && std::isfinite(p(2));
-      rx_[base + x] = ok ? p(0) : nan();
-      ry_[base + x] = ok ? p(1) : nan();
-      rz_[base + x] = ok ? p(2) : nan();
+      rx[x] = ok ? p(0) : nan();
+      ry[x] = ok ? p(1) : nan();
+      rz[x] = ok ? p(2) : nan();
     }
+    const int sm = settings_.smoothing, W = int(width_);
+    Scalar *hs = ring(s.hs, y), *hc = ring(s.hc, y), *lim = s.r0.data();
+    const EdgeParameters<Scalar>& g = settings_.general;
+    Kernels::start_sums(rz, lim, hs, hc, g.depth_jump, g.depth_jump_quadratic, hx0, hx1);
+    for (int d = -sm; d <= sm; ++d)
+      Kernels::add_row_neighbour(rz, lim, hs, hc, d, std::max(hx0, -d), std::min(hx1, W - d));
   }
 
-  // Depth-aware box filter of the raw depth, horizontal pass: sums and counts.
-  void smooth_h_row(int y, int x0, int x1) {
-    const int s = settings_.smoothing, W = int(width_);
+  // Vertical pass: the smoothed depth of row y, the point moved along its ray to it, and
+  // the pixel's position relative to the table.
+  void smooth_v_row(Scratch& s, int y, int lo, int hi, int x0, int x1) {
+    const Scalar* zc = ring(s.rz, y);
+    Scalar *lim = s.r0.data(), *sum = s.r1.data(), *cnt = s.r2.data();
+    const EdgeParameters<Scalar>& g = settings_.general;
+    Kernels::start_sums(zc, lim, sum, cnt, g.depth_jump, g.depth_jump_quadratic, x0, x1);
+    for (int j = lo; j <= hi; ++j)
+      Kernels::add_rows(ring(s.rz, j), zc, lim, ring(s.hs, j), ring(s.hc, j), sum, cnt, x0, x1);
     const std::size_t base = std::size_t(y) * std::size_t(width_);
-    for (int x = x0; x < x1; ++x) {
-      const Scalar zc = rz_[base + x];
-      Scalar sum(0), cnt(0);
-      if (zc > Scalar(0)) {
-        const Scalar lim = jump(settings_.general, zc);
-        const int a = std::max(0, x - s), b = std::min(W - 1, x + s);
-        for (int j = a; j <= b; ++j) {
-          const Scalar zj = rz_[base + j];
-          const bool ok = std::abs(zj - zc) < lim;
-          sum += ok ? zj : Scalar(0);
-          cnt += ok ? Scalar(1) : Scalar(0);
-        }
-      }
-      hs_[base + x] = sum;
-      hc_[base + x] = cnt;
-    }
-  }
-
-  // Vertical pass: the smoothed depth, and the point moved along its ray to it.
-  void smooth_v_row(int y, int x0, int x1) {
-    const int s = settings_.smoothing, H = int(height_);
-    const std::size_t w = std::size_t(width_);
-    const int a = std::max(0, y - s), b = std::min(H - 1, y + s);
-    for (int x = x0; x < x1; ++x) {
-      const std::size_t i = std::size_t(y) * w + std::size_t(x);
-      const Scalar zc = rz_[i];
-      if (!(zc > Scalar(0))) {
-        x_[i] = y_[i] = z_[i] = nan();
-        continue;
-      }
-      const Scalar lim = jump(settings_.general, zc);
-      Scalar sum(0), cnt(0);
-      for (int j = a; j <= b; ++j) {
-        const std::size_t q = std::size_t(j) * w + std::size_t(x);
-        const bool ok = std::abs(rz_[q] - zc) < lim;
-        sum += ok ? hs_[q] : Scalar(0);
-        cnt += ok ? hc_[q] : Scalar(0);
-      }
-      const Scalar scale = cnt > Scalar(0) ? sum / (cnt * zc) : Scalar(1);
-      x_[i] = rx_[i] * scale;
-      y_[i] = ry_[i] * scale;
-      z_[i] = zc * scale;
-    }
-  }
-
-  // Signed height of pixel i's (smoothed) point above the table plane; NaN without depth.
-  Scalar height(std::size_t i) const {
-    const Vec3<Scalar>& n = settings_.table.normal;
-    const Vec3<Scalar>& o = settings_.table.point;
-    return n(0) * (x_[i] - o(0)) + n(1) * (y_[i] - o(1)) + n(2) * (z_[i] - o(2));
-  }
-
-  const EdgeParameters<Scalar>& params_at(std::size_t i, bool& near_table) const {
-    near_table = false;
+    Scalar *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
+    Kernels::finish_smoothing(ring(s.rx, y), ring(s.ry, y), zc, sum, cnt, X, Y, Z, x0, x1);
+    std::uint8_t* T = table_.data() + base;
     if (settings_.use_table) {
-      near_table = std::abs(height(i)) < settings_.table_band;
+      const Plane<Scalar>& t = settings_.table;
+      Kernels::table_flags(X, Y, Z, T, t.normal.data(), t.point.data(), settings_.table_band,
+                           settings_.near_table.contour_height, x0, x1);
+    } else {
+      std::fill(T + x0, T + x1, std::uint8_t(0));
     }
-    return near_table ? settings_.near_table : settings_.general;
+  }
+
+  bool near_at(std::size_t i) const { return (table_[i] & detail::kTableNear) != 0; }
+  const EdgeParameters<Scalar>& params(bool near) const {
+    return near ? settings_.near_table : settings_.general;
   }
 
   // Pixel step of a metric radius at depth z (1 / z given): radius * focal / z, rounded.
@@ -353,6 +367,93 @@ class EdgeDetector {
 
   static Scalar jump(const EdgeParameters<Scalar>& p, Scalar z) {
     return p.depth_jump + p.depth_jump_quadratic * z * z;
+  }
+
+  // Per pixel of row `base` in [xa, xb): the step of `radius` (0 without depth), the depth
+  // jump threshold and the depth limit of neighbours at that step, from its parameter set.
+  template <class Radius>
+  void row_steps(std::size_t base, int xa, int xb, Radius radius, Scratch& s) const {
+    const EdgeParameters<Scalar>&g = settings_.general, &n = settings_.near_table;
+    typename Kernels::StepParameters sp{};
+    sp.rf[0] = radius(g) * focal_;
+    sp.rf[1] = radius(n) * focal_;
+    sp.j0[0] = g.depth_jump;
+    sp.j0[1] = n.depth_jump;
+    sp.j2[0] = g.depth_jump_quadratic;
+    sp.j2[1] = n.depth_jump_quadratic;
+    sp.max_step = Scalar(settings_.max_step);
+    sp.inv_focal = inv_focal_;
+    Kernels::steps(z_.data() + base, table_.data() + base, sp, s.steps.data(), s.r0.data(),
+                   s.r1.data(), xa, xb);
+  }
+
+  // Interior columns of rows [max_step, height - max_step): every neighbourhood is inside.
+  void interior(int x0, int x1, int& xa, int& xb) const {
+    const int ms = settings_.max_step;
+    xa = std::min(std::max(x0, ms), x1);
+    xb = std::max(std::min(x1, int(width_) - ms), xa);
+  }
+  bool interior_row(int y) const {
+    return y >= settings_.max_step && y < int(height_) - settings_.max_step;
+  }
+
+  // Normals of rows [y0, y1), columns [x0, x1): vectorised in the interior (runs of pixels
+  // with the same step), pixel by pixel near the image border.
+  void normal_rows(Scratch& s, int y0, int y1, int x0, int x1) {
+    int xa = 0, xb = 0;
+    interior(x0, x1, xa, xb);
+    const std::ptrdiff_t w = std::ptrdiff_t(width_);
+    const Scalar tiny = abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6);
+    for (int y = y0; y < y1; ++y) {
+      if (!interior_row(y) || xa == xb) {
+        for (int x = x0; x < x1; ++x)
+          normal_px(x, y);
+        continue;
+      }
+      for (int x = x0; x < xa; ++x)
+        normal_px(x, y);
+      for (int x = xb; x < x1; ++x)
+        normal_px(x, y);
+      const std::size_t base = std::size_t(y) * std::size_t(width_);
+      row_steps(
+          base, xa, xb, [](const EdgeParameters<Scalar>& p) { return p.normal_radius; }, s);
+      const Scalar *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
+      Scalar *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
+      Scalar* len = s.r2.data();
+      Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
+        Kernels::normal_run(X, Y, Z, s.r1.data(), NX, NY, NZ, len, std::ptrdiff_t(k),
+                            std::ptrdiff_t(k) * w, tiny, a, b);
+      });
+      Kernels::inverse_sqrt(len, xa, xb);
+      Kernels::orient_normals(X, Y, Z, len, NX, NY, NZ, xa, xb);
+    }
+  }
+
+  void normal_px(int x, int y) {
+    const std::size_t w = std::size_t(width_);
+    const std::size_t i = std::size_t(y) * w + std::size_t(x);
+    const Scalar z0 = z_[i];
+    nx_[i] = ny_[i] = nz_[i] = nan();
+    if (!(z0 > Scalar(0))) return;
+    const EdgeParameters<Scalar>& p = params(near_at(i));
+    const int k = step_for(p.normal_radius, Scalar(1) / z0);
+    // allowed depth change over k pixels: the jump threshold plus a 70 degree slope
+    const Scalar limit = jump(p, z0) + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
+    Scalar dx[3], dy[3];
+    if (!difference(i, k, x >= k, x + k < int(width_), limit, dx)) return;
+    if (!difference(i, std::ptrdiff_t(k) * std::ptrdiff_t(w), y >= k, y + k < int(height_), limit,
+                    dy))
+      return;
+    Scalar n0 = dy[1] * dx[2] - dy[2] * dx[1];
+    Scalar n1 = dy[2] * dx[0] - dy[0] * dx[2];
+    Scalar n2 = dy[0] * dx[1] - dy[1] * dx[0];
+    const Scalar len2 = n0 * n0 + n1 * n1 + n2 * n2;
+    if (!(len2 > abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6))) return;
+    Scalar inv = Scalar(1) / std::sqrt(len2);                       // one division, three products
+    if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Scalar(0)) inv = -inv;  // toward the camera
+    nx_[i] = n0 * inv;
+    ny_[i] = n1 * inv;
+    nz_[i] = n2 * inv;
   }
 
   // Difference along one axis: centred where both neighbours are consistent, else one-sided.
@@ -371,101 +472,109 @@ class EdgeDetector {
     return true;
   }
 
-  void normal_row(int y, int x0, int x1) {
-    const std::size_t w = std::size_t(width_);
-    for (int x = x0; x < x1; ++x) {
-      const std::size_t i = std::size_t(y) * w + std::size_t(x);
-      const Scalar z0 = z_[i];
-      nx_[i] = ny_[i] = nz_[i] = nan();
-      if (!(z0 > Scalar(0))) continue;
-      bool near = false;
-      const EdgeParameters<Scalar>& p = params_at(i, near);
-      const int k = step_for(p.normal_radius, Scalar(1) / z0);
-      // allowed depth change over k pixels: the jump threshold plus a 70 degree slope
-      const Scalar limit = jump(p, z0) + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
-      Scalar dx[3], dy[3];
-      if (!difference(i, k, x >= k, x + k < int(width_), limit, dx)) continue;
-      if (!difference(i, std::ptrdiff_t(k) * std::ptrdiff_t(w), y >= k, y + k < int(height_), limit,
-                      dy))
+  // Pass 1 of the edges: depth edges, normal, near-table and contour flags, and the
+  // normal-angle score (the smallest cosine between opposite neighbours' normals) with its
+  // axis, for rows [y0, y1) and columns [x0, x1).
+  void score_rows(Scratch& s, int y0, int y1, int x0, int x1) {
+    int xa = 0, xb = 0;
+    interior(x0, x1, xa, xb);
+    const std::ptrdiff_t w = std::ptrdiff_t(width_);
+    const EdgeParameters<Scalar>&g = settings_.general, &n = settings_.near_table;
+    auto enable = [](const EdgeParameters<Scalar>& p) {
+      return std::uint8_t((p.depth_edges ? detail::kDepthOn : 0) |
+                          (p.missing_is_edge ? detail::kMissingOn : 0) |
+                          (p.normal_edges ? detail::kNormalOn : 0));
+    };
+    const std::uint8_t on[2] = {enable(g), std::uint8_t(enable(n) | kNearTable)};
+    const std::uint8_t contour = n.contour_height > Scalar(0) ? kContourEdge : 0;
+    for (int y = y0; y < y1; ++y) {
+      if (!interior_row(y) || xa == xb) {
+        for (int x = x0; x < x1; ++x)
+          score_px(x, y);
         continue;
-      Scalar n0 = dy[1] * dx[2] - dy[2] * dx[1];
-      Scalar n1 = dy[2] * dx[0] - dy[0] * dx[2];
-      Scalar n2 = dy[0] * dx[1] - dy[1] * dx[0];
-      const Scalar len2 = n0 * n0 + n1 * n1 + n2 * n2;
-      if (!(len2 > abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6))) continue;
-      Scalar inv = Scalar(1) / std::sqrt(len2);  // one division, three products
-      if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Scalar(0)) inv = -inv;  // toward the camera
-      nx_[i] = n0 * inv;
-      ny_[i] = n1 * inv;
-      nz_[i] = n2 * inv;
+      }
+      for (int x = x0; x < xa; ++x)
+        score_px(x, y);
+      for (int x = xb; x < x1; ++x)
+        score_px(x, y);
+      const std::size_t base = std::size_t(y) * std::size_t(width_);
+      row_steps(
+          base, xa, xb, [](const EdgeParameters<Scalar>& p) { return p.edge_radius; }, s);
+      const Scalar* Z = z_.data() + base;
+      Kernels::score_flags(table_.data() + base, w, on, contour, s.flags.data(), xa, xb);
+      Kernels::widen(s.flags.data(), s.m0.data(), xa, xb);
+      const Scalar *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
+      Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
+        Kernels::score_run(Z, NX, NY, NZ, s.r1.data(), s.r0.data(), s.m0.data(), w,
+                           std::ptrdiff_t(k), score_.data() + base, s.m1.data(), s.m2.data(),
+                           Mask(kNearTable | kContourEdge), Mask(kHasNormal), Mask(kDepthEdge), a,
+                           b);
+      });
+      Kernels::narrow(s.m2.data(), labels_.data() + base, xa, xb);
+      Kernels::narrow(s.m1.data(), axis_.data() + base, xa, xb);
     }
   }
 
-  // Pass 1 of the edges: depth edges, normal and near-table flags, and the normal-angle
-  // score (the smallest cosine between opposite neighbours' normals) with its axis.
-  void score_row(int y, int x0, int x1) {
+  void score_px(int x, int y) {
     const std::size_t w = std::size_t(width_);
     const int W = int(width_), H = int(height_);
-    for (int x = x0; x < x1; ++x) {
-      const std::size_t i = std::size_t(y) * w + std::size_t(x);
-      const Scalar z0 = z_[i];
-      std::uint8_t lab = 0;
-      Scalar score(1);
-      std::uint8_t axis = 0;
-      if (z0 > Scalar(0)) {
-        bool near = false;
-        const EdgeParameters<Scalar>& p = params_at(i, near);
-        if (near) lab |= kNearTable;
-        const Scalar jmp = jump(p, z0);
-        if (nx_[i] == nx_[i]) lab |= kHasNormal;
-        if (p.depth_edges) {
-          // Discontinuity test at two pixels. A neighbour without depth makes an edge only
-          // when the pixel between is missing too (isolated dropouts are no silhouettes).
-          const std::size_t d = 2;
-          const Scalar far = std::numeric_limits<Scalar>::infinity();
-          const bool l = x >= 2, r = x + 2 < W, u = y >= 2, b = y + 2 < H;
-          const Scalar zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
-          const Scalar zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
-          const Scalar zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
-          const Scalar zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
-          // -far marks the image border, which is no edge; NaN fails `> 0`
-          auto is_edge = [&](Scalar zn, Scalar zn1) {
-            return zn - z0 > jmp || zn1 - z0 > jmp ||
-                   (p.missing_is_edge && zn != -far && !(zn > Scalar(0)) && !(zn1 > Scalar(0)));
-          };
-          if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
-            lab |= kDepthEdge;
-        }
-        if (near && p.contour_height > Scalar(0) && height(i) >= p.contour_height) {
-          const bool nb[4] = {x > 0 && height(i - 1) < p.contour_height,
-                              x + 1 < W && height(i + 1) < p.contour_height,
-                              y > 0 && height(i - w) < p.contour_height,
-                              y + 1 < H && height(i + w) < p.contour_height};
-          if (nb[0] || nb[1] || nb[2] || nb[3]) lab |= kContourEdge;
-        }
-        if (p.normal_edges) {
-          // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
-          const int k = step_for(p.edge_radius, Scalar(1) / z0);
-          const Scalar limit = jmp + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
-          const bool ok[4] = {x >= k, x + k < W, y >= k, y + k < H};
-          const std::size_t kk = std::size_t(k);
-          const std::size_t nb[4] = {i - kk, i + kk, i - kk * w, i + kk * w};
-          for (int q = 0; q < 4; ++q) {
-            if (!ok[q]) continue;
-            const std::size_t j = nb[q];
-            if (!(std::abs(z_[j] - z0) < limit)) continue;
-            const Scalar c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
-            if (c < score) {  // NaN normals compare false
-              score = c;
-              axis = std::uint8_t(q / 2);
-            }
+    const std::size_t i = std::size_t(y) * w + std::size_t(x);
+    const Scalar z0 = z_[i];
+    std::uint8_t lab = 0;
+    Scalar score(1);
+    std::uint8_t axis = 0;
+    if (z0 > Scalar(0)) {
+      const bool near = near_at(i);
+      const EdgeParameters<Scalar>& p = params(near);
+      if (near) lab |= kNearTable;
+      const Scalar jmp = jump(p, z0);
+      if (nx_[i] == nx_[i]) lab |= kHasNormal;
+      if (p.depth_edges) {
+        // Discontinuity test at two pixels. A neighbour without depth makes an edge only
+        // when the pixel between is missing too (isolated dropouts are no silhouettes).
+        const std::size_t d = 2;
+        const Scalar far = std::numeric_limits<Scalar>::infinity();
+        const bool l = x >= 2, r = x + 2 < W, u = y >= 2, b = y + 2 < H;
+        const Scalar zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
+        const Scalar zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
+        const Scalar zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
+        const Scalar zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
+        // -far marks the image border, which is no edge; NaN fails `> 0`
+        auto is_edge = [&](Scalar zn, Scalar zn1) {
+          return zn - z0 > jmp || zn1 - z0 > jmp ||
+                 (p.missing_is_edge && zn != -far && !(zn > Scalar(0)) && !(zn1 > Scalar(0)));
+        };
+        if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
+          lab |= kDepthEdge;
+      }
+      if (near && p.contour_height > Scalar(0) && (table_[i] & detail::kTableAbove)) {
+        auto below = [&](std::size_t j) { return (table_[j] & detail::kTableBelow) != 0; };
+        const bool nb[4] = {x > 0 && below(i - 1), x + 1 < W && below(i + 1), y > 0 && below(i - w),
+                            y + 1 < H && below(i + w)};
+        if (nb[0] || nb[1] || nb[2] || nb[3]) lab |= kContourEdge;
+      }
+      if (p.normal_edges) {
+        // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
+        const int k = step_for(p.edge_radius, Scalar(1) / z0);
+        const Scalar limit = jmp + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
+        const bool ok[4] = {x >= k, x + k < W, y >= k, y + k < H};
+        const std::size_t kk = std::size_t(k);
+        const std::size_t nb[4] = {i - kk, i + kk, i - kk * w, i + kk * w};
+        for (int q = 0; q < 4; ++q) {
+          if (!ok[q]) continue;
+          const std::size_t j = nb[q];
+          if (!(std::abs(z_[j] - z0) < limit)) continue;
+          const Scalar c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
+          if (c < score) {  // NaN normals compare false
+            score = c;
+            axis = std::uint8_t(q / 2);
           }
         }
       }
-      labels_[i] = lab;
-      score_[i] = score;
-      axis_[i] = axis;
     }
+    labels_[i] = lab;
+    score_[i] = score;
+    axis_[i] = axis;
   }
 
   // Pass 2: normal edges where the score passes the threshold (and, thinned, is a local
@@ -498,7 +607,9 @@ class EdgeDetector {
 
   void edge_rows(const PixelRect& raw) {
     const PixelRect r = clip(raw, 0);
-    parallel_rows(clip(raw, 1), [&](int y, int x0, int x1) { score_row(y, x0, x1); });
+    const PixelRect sr = clip(raw, 1);
+    parallel_rows(
+        sr, [&](int part, int y0, int y1) { score_rows(scratch_[part], y0, y1, sr.x0, sr.x1); });
     const int rows = r.y1 - r.y0;
     if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
       const int mid = r.y0 + rows / 2;
@@ -528,9 +639,9 @@ class EdgeDetector {
   Index width_ = 0, height_ = 0;
   Scalar focal_ = Scalar(525), inv_focal_ = Scalar(1) / Scalar(525);
   Scalar cos_max_[2] = {Scalar(0), Scalar(0)};
-  std::vector<Scalar> rx_, ry_, rz_, x_, y_, z_, nx_, ny_, nz_, hs_, hc_;
-  std::vector<Scalar> score_;
-  std::vector<std::uint8_t> labels_, axis_;
+  std::vector<Scalar> x_, y_, z_, nx_, ny_, nz_, score_;
+  std::vector<std::uint8_t> table_, labels_, axis_;
+  Scratch scratch_[2];
   std::vector<std::int32_t> edges_;
   std::vector<std::int32_t> part_edges_[2];
   std::vector<PixelRect> rects_;
