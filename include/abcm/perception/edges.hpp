@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "../core/geometry/polygon.hpp"
@@ -112,6 +113,11 @@ template <class Scalar_>
 class EdgeDetector {
  public:
   using Scalar = Scalar_;
+  /// @brief Precision of the per-pixel work: single precision also for `Scalar = double`
+  /// (depth sensors resolve about a millimetre, float better than a micrometre at 10 m);
+  /// half the memory traffic and twice the SIMD lanes. Points and normals are returned as
+  /// Scalar.
+  using Real = std::conditional_t<std::is_same_v<Scalar, double>, float, Scalar>;
 
   /// @throws std::invalid_argument for non-positive radii or thresholds.
   explicit EdgeDetector(const EdgeDetectorSettings<Scalar>& settings = {}) {
@@ -134,8 +140,26 @@ class EdgeDetector {
     // heights are measured toward the camera (the origin), whichever way the normal was given
     const Vec3<Scalar>& n = s.table.normal;
     if (n.dot(-s.table.point) < Scalar(0)) settings_.table.normal = -n;
-    cos_max_[0] = std::cos(s.general.max_angle);
-    cos_max_[1] = std::cos(s.near_table.max_angle);
+    const EdgeParameters<Scalar>* sets[2] = {&s.general, &s.near_table};
+    for (int k = 0; k < 2; ++k) {
+      const EdgeParameters<Scalar>& p = *sets[k];
+      EdgeParameters<Real>& r = real_[k];
+      r.normal_radius = Real(p.normal_radius);
+      r.edge_radius = Real(p.edge_radius);
+      r.max_angle = Real(p.max_angle);
+      r.depth_jump = Real(p.depth_jump);
+      r.depth_jump_quadratic = Real(p.depth_jump_quadratic);
+      r.missing_is_edge = p.missing_is_edge;
+      r.normal_edges = p.normal_edges;
+      r.depth_edges = p.depth_edges;
+      r.contour_height = Real(p.contour_height);
+      cos_max_[k] = Real(std::cos(p.max_angle));
+    }
+    for (int k = 0; k < 3; ++k) {
+      table_normal_[k] = Real(settings_.table.normal(k));
+      table_point_[k] = Real(settings_.table.point(k));
+    }
+    table_band_ = Real(s.table_band);
     if (s.threads > 1 && !worker_) worker_ = std::make_unique<detail::WorkerPair>();
   }
   /// The current settings.
@@ -160,8 +184,8 @@ class EdgeDetector {
       throw std::invalid_argument(
           "abcm::perception::EdgeDetector::detect: focal lengths must be > 0");
     resize(cloud.width(), cloud.height());
-    focal_ = Scalar(0.5) * (intrinsics.fx + intrinsics.fy);
-    inv_focal_ = Scalar(1) / focal_;
+    focal_ = Real(Scalar(0.5) * (intrinsics.fx + intrinsics.fy));
+    inv_focal_ = Real(1) / focal_;
     rect_count_ = 0;
     edge_count_ = 0;
     if (rects_.size() < count) rects_.resize(count);
@@ -210,12 +234,12 @@ class EdgeDetector {
   /// Point of pixel index i after depth smoothing (NaN when missing).
   Vec3<Scalar> point(Index i) const {
     const std::size_t k = std::size_t(i);
-    return Vec3<Scalar>(x_[k], y_[k], z_[k]);
+    return Vec3<Scalar>(Scalar(x_[k]), Scalar(y_[k]), Scalar(z_[k]));
   }
   /// Unit normal of pixel index i, oriented toward the camera (NaN when undefined).
   Vec3<Scalar> normal(Index i) const {
     const std::size_t k = std::size_t(i);
-    return Vec3<Scalar>(nx_[k], ny_[k], nz_[k]);
+    return Vec3<Scalar>(Scalar(nx_[k]), Scalar(ny_[k]), Scalar(nz_[k]));
   }
   /// Number of pixels with a valid normal inside the rectangles of the last frame.
   std::size_t normal_count() const {
@@ -230,15 +254,15 @@ class EdgeDetector {
   }
 
  private:
-  static constexpr Scalar nan() { return std::numeric_limits<Scalar>::quiet_NaN(); }
-  using Mask = typename detail::EdgeKernels<Scalar>::Mask;
-  using Kernels = detail::EdgeKernels<Scalar>;
+  static constexpr Real nan() { return std::numeric_limits<Real>::quiet_NaN(); }
+  using Mask = typename detail::EdgeKernels<Real>::Mask;
+  using Kernels = detail::EdgeKernels<Real>;
 
   // Buffers of one thread: a ring of the 2 s + 1 fetched rows (and their horizontal sums)
   // that the depth smoothing needs, and temporaries of one row.
   struct Scratch {
-    std::vector<Scalar> rx, ry, rz, hs, hc;
-    std::vector<Scalar> r0, r1, r2;
+    std::vector<Real> rx, ry, rz, hs, hc;
+    std::vector<Real> r0, r1, r2;
     std::vector<std::int32_t> steps;
     std::vector<std::uint8_t> flags;
     std::vector<Mask> m0, m1, m2;
@@ -246,7 +270,7 @@ class EdgeDetector {
       for (auto* b : {&rx, &ry, &rz, &hs, &hc})
         if (b->size() < ring) b->resize(ring, nan());
       for (auto* b : {&r0, &r1, &r2})
-        if (b->size() < w) b->resize(w, Scalar(0));
+        if (b->size() < w) b->resize(w, Real(0));
       if (steps.size() < w) steps.resize(w, 1);
       if (flags.size() < w) flags.resize(w, 0);
       for (auto* b : {&m0, &m1, &m2})
@@ -264,7 +288,7 @@ class EdgeDetector {
     table_.assign(n, 0);
     labels_.assign(n, 0);
     axis_.assign(n, 0);
-    score_.assign(n, Scalar(1));
+    score_.assign(n, Real(1));
     edges_.resize(n);
     for (auto& part : part_edges_)
       part.resize(n);
@@ -292,7 +316,7 @@ class EdgeDetector {
   }
 
   // Row y of a ring buffer (2 s + 1 rows of the frame width).
-  Scalar* ring(std::vector<Scalar>& b, int y) const {
+  Real* ring(std::vector<Real>& b, int y) const {
     const int rows = 2 * settings_.smoothing + 1;
     return b.data() + std::size_t(y % rows) * std::size_t(width_);
   }
@@ -315,18 +339,18 @@ class EdgeDetector {
   // depth-aware horizontal box sums and counts of columns [hx0, hx1).
   template <class Cloud>
   void fetch_row(const Cloud& cloud, Scratch& s, int y, int fx0, int fx1, int hx0, int hx1) {
-    Scalar *rx = ring(s.rx, y), *ry = ring(s.ry, y), *rz = ring(s.rz, y);
+    Real *rx = ring(s.rx, y), *ry = ring(s.ry, y), *rz = ring(s.rz, y);
     for (int x = fx0; x < fx1; ++x) {
-      const Vec3<Scalar> p = cloud.point(x, y);
-      const bool ok =
-          std::isfinite(p(0)) && std::isfinite(p(1)) && p(2) > Scalar(0) && std::isfinite(p(2));
-      rx[x] = ok ? p(0) : nan();
-      ry[x] = ok ? p(1) : nan();
-      rz[x] = ok ? p(2) : nan();
+      const Vec3<Scalar> q = cloud.point(x, y);
+      const Real px = Real(q(0)), py = Real(q(1)), pz = Real(q(2));
+      const bool ok = std::isfinite(px) && std::isfinite(py) && pz > Real(0) && std::isfinite(pz);
+      rx[x] = ok ? px : nan();
+      ry[x] = ok ? py : nan();
+      rz[x] = ok ? pz : nan();
     }
     const int sm = settings_.smoothing, W = int(width_);
-    Scalar *hs = ring(s.hs, y), *hc = ring(s.hc, y), *lim = s.r0.data();
-    const EdgeParameters<Scalar>& g = settings_.general;
+    Real *hs = ring(s.hs, y), *hc = ring(s.hc, y), *lim = s.r0.data();
+    const EdgeParameters<Real>& g = real_[0];
     Kernels::start_sums(rz, lim, hs, hc, g.depth_jump, g.depth_jump_quadratic, hx0, hx1);
     for (int d = -sm; d <= sm; ++d)
       Kernels::add_row_neighbour(rz, lim, hs, hc, d, std::max(hx0, -d), std::min(hx1, W - d));
@@ -335,37 +359,34 @@ class EdgeDetector {
   // Vertical pass: the smoothed depth of row y, the point moved along its ray to it, and
   // the pixel's position relative to the table.
   void smooth_v_row(Scratch& s, int y, int lo, int hi, int x0, int x1) {
-    const Scalar* zc = ring(s.rz, y);
-    Scalar *lim = s.r0.data(), *sum = s.r1.data(), *cnt = s.r2.data();
-    const EdgeParameters<Scalar>& g = settings_.general;
+    const Real* zc = ring(s.rz, y);
+    Real *lim = s.r0.data(), *sum = s.r1.data(), *cnt = s.r2.data();
+    const EdgeParameters<Real>& g = real_[0];
     Kernels::start_sums(zc, lim, sum, cnt, g.depth_jump, g.depth_jump_quadratic, x0, x1);
     for (int j = lo; j <= hi; ++j)
       Kernels::add_rows(ring(s.rz, j), zc, lim, ring(s.hs, j), ring(s.hc, j), sum, cnt, x0, x1);
     const std::size_t base = std::size_t(y) * std::size_t(width_);
-    Scalar *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
+    Real *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
     Kernels::finish_smoothing(ring(s.rx, y), ring(s.ry, y), zc, sum, cnt, X, Y, Z, x0, x1);
     std::uint8_t* T = table_.data() + base;
     if (settings_.use_table) {
-      const Plane<Scalar>& t = settings_.table;
-      Kernels::table_flags(X, Y, Z, T, t.normal.data(), t.point.data(), settings_.table_band,
-                           settings_.near_table.contour_height, x0, x1);
+      Kernels::table_flags(X, Y, Z, T, table_normal_, table_point_, table_band_,
+                           real_[1].contour_height, x0, x1);
     } else {
       std::fill(T + x0, T + x1, std::uint8_t(0));
     }
   }
 
   bool near_at(std::size_t i) const { return (table_[i] & detail::kTableNear) != 0; }
-  const EdgeParameters<Scalar>& params(bool near) const {
-    return near ? settings_.near_table : settings_.general;
-  }
+  const EdgeParameters<Real>& params(bool near) const { return real_[near ? 1 : 0]; }
 
   // Pixel step of a metric radius at depth z (1 / z given): radius * focal / z, rounded.
-  int step_for(Scalar radius, Scalar inv_z) const {
-    const int s = int(radius * focal_ * inv_z + Scalar(0.5));
+  int step_for(Real radius, Real inv_z) const {
+    const int s = int(radius * focal_ * inv_z + Real(0.5));
     return std::min(std::max(s, 1), settings_.max_step);
   }
 
-  static Scalar jump(const EdgeParameters<Scalar>& p, Scalar z) {
+  static Real jump(const EdgeParameters<Real>& p, Real z) {
     return p.depth_jump + p.depth_jump_quadratic * z * z;
   }
 
@@ -373,7 +394,7 @@ class EdgeDetector {
   // jump threshold and the depth limit of neighbours at that step, from its parameter set.
   template <class Radius>
   void row_steps(std::size_t base, int xa, int xb, Radius radius, Scratch& s) const {
-    const EdgeParameters<Scalar>&g = settings_.general, &n = settings_.near_table;
+    const EdgeParameters<Real>&g = real_[0], &n = real_[1];
     typename Kernels::StepParameters sp{};
     sp.rf[0] = radius(g) * focal_;
     sp.rf[1] = radius(n) * focal_;
@@ -381,7 +402,7 @@ class EdgeDetector {
     sp.j0[1] = n.depth_jump;
     sp.j2[0] = g.depth_jump_quadratic;
     sp.j2[1] = n.depth_jump_quadratic;
-    sp.max_step = Scalar(settings_.max_step);
+    sp.max_step = Real(settings_.max_step);
     sp.inv_focal = inv_focal_;
     Kernels::steps(z_.data() + base, table_.data() + base, sp, s.steps.data(), s.r0.data(),
                    s.r1.data(), xa, xb);
@@ -403,7 +424,7 @@ class EdgeDetector {
     int xa = 0, xb = 0;
     interior(x0, x1, xa, xb);
     const std::ptrdiff_t w = std::ptrdiff_t(width_);
-    const Scalar tiny = abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6);
+    const Real tiny = abcm::detail::tiny_squared_norm<Real>() * Real(1e-6);
     for (int y = y0; y < y1; ++y) {
       if (!interior_row(y) || xa == xb) {
         for (int x = x0; x < x1; ++x)
@@ -416,10 +437,10 @@ class EdgeDetector {
         normal_px(x, y);
       const std::size_t base = std::size_t(y) * std::size_t(width_);
       row_steps(
-          base, xa, xb, [](const EdgeParameters<Scalar>& p) { return p.normal_radius; }, s);
-      const Scalar *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
-      Scalar *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
-      Scalar* len = s.r2.data();
+          base, xa, xb, [](const EdgeParameters<Real>& p) { return p.normal_radius; }, s);
+      const Real *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
+      Real *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
+      Real* len = s.r2.data();
       Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
         Kernels::normal_run(X, Y, Z, s.r1.data(), NX, NY, NZ, len, std::ptrdiff_t(k),
                             std::ptrdiff_t(k) * w, tiny, a, b);
@@ -432,34 +453,34 @@ class EdgeDetector {
   void normal_px(int x, int y) {
     const std::size_t w = std::size_t(width_);
     const std::size_t i = std::size_t(y) * w + std::size_t(x);
-    const Scalar z0 = z_[i];
+    const Real z0 = z_[i];
     nx_[i] = ny_[i] = nz_[i] = nan();
-    if (!(z0 > Scalar(0))) return;
-    const EdgeParameters<Scalar>& p = params(near_at(i));
-    const int k = step_for(p.normal_radius, Scalar(1) / z0);
+    if (!(z0 > Real(0))) return;
+    const EdgeParameters<Real>& p = params(near_at(i));
+    const int k = step_for(p.normal_radius, Real(1) / z0);
     // allowed depth change over k pixels: the jump threshold plus a 70 degree slope
-    const Scalar limit = jump(p, z0) + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
-    Scalar dx[3], dy[3];
+    const Real limit = jump(p, z0) + Real(2.75) * Real(k) * z0 * inv_focal_;
+    Real dx[3], dy[3];
     if (!difference(i, k, x >= k, x + k < int(width_), limit, dx)) return;
     if (!difference(i, std::ptrdiff_t(k) * std::ptrdiff_t(w), y >= k, y + k < int(height_), limit,
                     dy))
       return;
-    Scalar n0 = dy[1] * dx[2] - dy[2] * dx[1];
-    Scalar n1 = dy[2] * dx[0] - dy[0] * dx[2];
-    Scalar n2 = dy[0] * dx[1] - dy[1] * dx[0];
-    const Scalar len2 = n0 * n0 + n1 * n1 + n2 * n2;
-    if (!(len2 > abcm::detail::tiny_squared_norm<Scalar>() * Scalar(1e-6))) return;
-    Scalar inv = Scalar(1) / std::sqrt(len2);                       // one division, three products
-    if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Scalar(0)) inv = -inv;  // toward the camera
+    Real n0 = dy[1] * dx[2] - dy[2] * dx[1];
+    Real n1 = dy[2] * dx[0] - dy[0] * dx[2];
+    Real n2 = dy[0] * dx[1] - dy[1] * dx[0];
+    const Real len2 = n0 * n0 + n1 * n1 + n2 * n2;
+    if (!(len2 > abcm::detail::tiny_squared_norm<Real>() * Real(1e-6))) return;
+    Real inv = Real(1) / std::sqrt(len2);                         // one division, three products
+    if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Real(0)) inv = -inv;  // toward the camera
     nx_[i] = n0 * inv;
     ny_[i] = n1 * inv;
     nz_[i] = n2 * inv;
   }
 
   // Difference along one axis: centred where both neighbours are consistent, else one-sided.
-  bool difference(std::size_t i, std::ptrdiff_t off, bool has_lo, bool has_hi, Scalar limit,
-                  Scalar d[3]) const {
-    const Scalar z0 = z_[i];
+  bool difference(std::size_t i, std::ptrdiff_t off, bool has_lo, bool has_hi, Real limit,
+                  Real d[3]) const {
+    const Real z0 = z_[i];
     const std::size_t lo = std::size_t(std::ptrdiff_t(i) - off),
                       hi = std::size_t(std::ptrdiff_t(i) + off);
     const bool okl = has_lo && std::abs(z_[lo] - z0) < limit;  // NaN compares false
@@ -479,14 +500,14 @@ class EdgeDetector {
     int xa = 0, xb = 0;
     interior(x0, x1, xa, xb);
     const std::ptrdiff_t w = std::ptrdiff_t(width_);
-    const EdgeParameters<Scalar>&g = settings_.general, &n = settings_.near_table;
-    auto enable = [](const EdgeParameters<Scalar>& p) {
+    const EdgeParameters<Real>&g = real_[0], &n = real_[1];
+    auto enable = [](const EdgeParameters<Real>& p) {
       return std::uint8_t((p.depth_edges ? detail::kDepthOn : 0) |
                           (p.missing_is_edge ? detail::kMissingOn : 0) |
                           (p.normal_edges ? detail::kNormalOn : 0));
     };
     const std::uint8_t on[2] = {enable(g), std::uint8_t(enable(n) | kNearTable)};
-    const std::uint8_t contour = n.contour_height > Scalar(0) ? kContourEdge : 0;
+    const std::uint8_t contour = n.contour_height > Real(0) ? kContourEdge : 0;
     for (int y = y0; y < y1; ++y) {
       if (!interior_row(y) || xa == xb) {
         for (int x = x0; x < x1; ++x)
@@ -499,11 +520,11 @@ class EdgeDetector {
         score_px(x, y);
       const std::size_t base = std::size_t(y) * std::size_t(width_);
       row_steps(
-          base, xa, xb, [](const EdgeParameters<Scalar>& p) { return p.edge_radius; }, s);
-      const Scalar* Z = z_.data() + base;
+          base, xa, xb, [](const EdgeParameters<Real>& p) { return p.edge_radius; }, s);
+      const Real* Z = z_.data() + base;
       Kernels::score_flags(table_.data() + base, w, on, contour, s.flags.data(), xa, xb);
       Kernels::widen(s.flags.data(), s.m0.data(), xa, xb);
-      const Scalar *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
+      const Real *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
       Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
         Kernels::score_run(Z, NX, NY, NZ, s.r1.data(), s.r0.data(), s.m0.data(), w,
                            std::ptrdiff_t(k), score_.data() + base, s.m1.data(), s.m2.data(),
@@ -519,35 +540,35 @@ class EdgeDetector {
     const std::size_t w = std::size_t(width_);
     const int W = int(width_), H = int(height_);
     const std::size_t i = std::size_t(y) * w + std::size_t(x);
-    const Scalar z0 = z_[i];
+    const Real z0 = z_[i];
     std::uint8_t lab = 0;
-    Scalar score(1);
+    Real score(1);
     std::uint8_t axis = 0;
-    if (z0 > Scalar(0)) {
+    if (z0 > Real(0)) {
       const bool near = near_at(i);
-      const EdgeParameters<Scalar>& p = params(near);
+      const EdgeParameters<Real>& p = params(near);
       if (near) lab |= kNearTable;
-      const Scalar jmp = jump(p, z0);
+      const Real jmp = jump(p, z0);
       if (nx_[i] == nx_[i]) lab |= kHasNormal;
       if (p.depth_edges) {
         // Discontinuity test at two pixels. A neighbour without depth makes an edge only
         // when the pixel between is missing too (isolated dropouts are no silhouettes).
         const std::size_t d = 2;
-        const Scalar far = std::numeric_limits<Scalar>::infinity();
+        const Real far = std::numeric_limits<Real>::infinity();
         const bool l = x >= 2, r = x + 2 < W, u = y >= 2, b = y + 2 < H;
-        const Scalar zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
-        const Scalar zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
-        const Scalar zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
-        const Scalar zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
+        const Real zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
+        const Real zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
+        const Real zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
+        const Real zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
         // -far marks the image border, which is no edge; NaN fails `> 0`
-        auto is_edge = [&](Scalar zn, Scalar zn1) {
+        auto is_edge = [&](Real zn, Real zn1) {
           return zn - z0 > jmp || zn1 - z0 > jmp ||
-                 (p.missing_is_edge && zn != -far && !(zn > Scalar(0)) && !(zn1 > Scalar(0)));
+                 (p.missing_is_edge && zn != -far && !(zn > Real(0)) && !(zn1 > Real(0)));
         };
         if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
           lab |= kDepthEdge;
       }
-      if (near && p.contour_height > Scalar(0) && (table_[i] & detail::kTableAbove)) {
+      if (near && p.contour_height > Real(0) && (table_[i] & detail::kTableAbove)) {
         auto below = [&](std::size_t j) { return (table_[j] & detail::kTableBelow) != 0; };
         const bool nb[4] = {x > 0 && below(i - 1), x + 1 < W && below(i + 1), y > 0 && below(i - w),
                             y + 1 < H && below(i + w)};
@@ -555,8 +576,8 @@ class EdgeDetector {
       }
       if (p.normal_edges) {
         // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
-        const int k = step_for(p.edge_radius, Scalar(1) / z0);
-        const Scalar limit = jmp + Scalar(2.75) * Scalar(k) * z0 * inv_focal_;
+        const int k = step_for(p.edge_radius, Real(1) / z0);
+        const Real limit = jmp + Real(2.75) * Real(k) * z0 * inv_focal_;
         const bool ok[4] = {x >= k, x + k < W, y >= k, y + k < H};
         const std::size_t kk = std::size_t(k);
         const std::size_t nb[4] = {i - kk, i + kk, i - kk * w, i + kk * w};
@@ -564,7 +585,7 @@ class EdgeDetector {
           if (!ok[q]) continue;
           const std::size_t j = nb[q];
           if (!(std::abs(z_[j] - z0) < limit)) continue;
-          const Scalar c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
+          const Real c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
           if (c < score) {  // NaN normals compare false
             score = c;
             axis = std::uint8_t(q / 2);
@@ -586,7 +607,7 @@ class EdgeDetector {
     for (int x = x0; x < x1; ++x) {
       const std::size_t i = std::size_t(y) * w + std::size_t(x);
       std::uint8_t lab = labels_[i];
-      const Scalar c = score_[i];
+      const Real c = score_[i];
       if (!(lab & kDepthEdge) && c < cos_max_[(lab & kNearTable) ? 1 : 0]) {
         bool keep = true;
         if (thin) {
@@ -637,9 +658,11 @@ class EdgeDetector {
   EdgeDetectorSettings<Scalar> settings_;
   std::unique_ptr<detail::WorkerPair> worker_;
   Index width_ = 0, height_ = 0;
-  Scalar focal_ = Scalar(525), inv_focal_ = Scalar(1) / Scalar(525);
-  Scalar cos_max_[2] = {Scalar(0), Scalar(0)};
-  std::vector<Scalar> x_, y_, z_, nx_, ny_, nz_, score_;
+  EdgeParameters<Real> real_[2];  // general and near-table parameters in the working precision
+  Real table_normal_[3] = {0, 0, 1}, table_point_[3] = {0, 0, 0}, table_band_ = 0;
+  Real focal_ = Real(525), inv_focal_ = Real(1) / Real(525);
+  Real cos_max_[2] = {Real(0), Real(0)};
+  std::vector<Real> x_, y_, z_, nx_, ny_, nz_, score_;
   std::vector<std::uint8_t> table_, labels_, axis_;
   Scratch scratch_[2];
   std::vector<std::int32_t> edges_;
