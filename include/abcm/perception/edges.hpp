@@ -290,8 +290,8 @@ class EdgeDetector {
     axis_.assign(n, 0);
     score_.assign(n, Real(1));
     edges_.resize(n);
-    for (auto& part : part_edges_)
-      part.resize(n);
+    chunk_edges_.resize(n);
+    chunk_counts_.resize(std::size_t(h));
   }
 
   PixelRect clip(const PixelRect& r, int margin) const {
@@ -301,18 +301,26 @@ class EdgeDetector {
     return c;
   }
 
-  // f(part, y0, y1) over the rows of r: two halves on two threads for large rectangles.
+  // Large rectangles go to both threads, in chunks of rows.
+  bool parallel(const PixelRect& r) const {
+    return worker_ && settings_.threads > 1 && (r.y1 - r.y0) * (r.x1 - r.x0) > 40000;
+  }
+  static int chunk_rows(int rows) { return std::max(8, (rows + 11) / 12); }
+
+  // f(part, y0, y1) over the rows of r (part: the thread, whose scratch to use).
   template <class F>
   void parallel_rows(const PixelRect& r, F&& f) {
     if (r.empty()) return;
-    const int rows = r.y1 - r.y0;
-    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
-      const int mid = r.y0 + rows / 2;
-      auto job = [&](int part) { f(part, part == 0 ? r.y0 : mid, part == 0 ? mid : r.y1); };
-      worker_->run(job);
-    } else {
+    if (!parallel(r)) {
       f(0, r.y0, r.y1);
+      return;
     }
+    const int rows = r.y1 - r.y0, size = chunk_rows(rows);
+    auto job = [&](int part, int c) {
+      const int a = r.y0 + c * size;
+      f(part, a, std::min(r.y1, a + size));
+    };
+    worker_->run(job, (rows + size - 1) / size);
   }
 
   // Row y of a ring buffer (2 s + 1 rows of the frame width).
@@ -340,20 +348,44 @@ class EdgeDetector {
   template <class Cloud>
   void fetch_row(const Cloud& cloud, Scratch& s, int y, int fx0, int fx1, int hx0, int hx1) {
     Real *rx = ring(s.rx, y), *ry = ring(s.ry, y), *rz = ring(s.rz, y);
-    for (int x = fx0; x < fx1; ++x) {
-      const Vec3<Scalar> q = cloud.point(x, y);
-      const Real px = Real(q(0)), py = Real(q(1)), pz = Real(q(2));
-      const bool ok = std::isfinite(px) && std::isfinite(py) && pz > Real(0) && std::isfinite(pz);
-      rx[x] = ok ? px : nan();
-      ry[x] = ok ? py : nan();
-      rz[x] = ok ? pz : nan();
+    if constexpr (std::is_same_v<Cloud, OrganizedCloud<Scalar>>) {
+      Kernels::fetch(cloud.data(0, y), std::ptrdiff_t(cloud.point_stride()), rx, ry, rz, fx0, fx1);
+    } else {
+      for (int x = fx0; x < fx1; ++x) {
+        const Vec3<Scalar> q = cloud.point(x, y);
+        const Real px = Real(q(0)), py = Real(q(1)), pz = Real(q(2));
+        const bool ok = std::isfinite(px) && std::isfinite(py) && pz > Real(0) && std::isfinite(pz);
+        rx[x] = ok ? px : nan();
+        ry[x] = ok ? py : nan();
+        rz[x] = ok ? pz : nan();
+      }
     }
     const int sm = settings_.smoothing, W = int(width_);
     Real *hs = ring(s.hs, y), *hc = ring(s.hc, y), *lim = s.r0.data();
-    const EdgeParameters<Real>& g = real_[0];
-    Kernels::start_sums(rz, lim, hs, hc, g.depth_jump, g.depth_jump_quadratic, hx0, hx1);
-    for (int d = -sm; d <= sm; ++d)
-      Kernels::add_row_neighbour(rz, lim, hs, hc, d, std::max(hx0, -d), std::min(hx1, W - d));
+    const Real j0 = real_[0].depth_jump, j2 = real_[0].depth_jump_quadratic;
+    // columns whose whole window is inside the row in one pass (common widths), the rest
+    // neighbour by neighbour
+    const int ia = std::min(std::max(hx0, sm), hx1), ib = std::max(std::min(hx1, W - sm), ia);
+    auto sums = [&](int a, int b) {
+      Kernels::start_sums(rz, lim, hs, hc, j0, j2, a, b);
+      for (int d = -sm; d <= sm; ++d)
+        Kernels::add_row_neighbour(rz, lim, hs, hc, d, std::max(a, -d), std::min(b, W - d));
+    };
+    switch (sm) {
+      case 1:
+        Kernels::template box_sums<1>(rz, hs, hc, j0, j2, ia, ib);
+        break;
+      case 2:
+        Kernels::template box_sums<2>(rz, hs, hc, j0, j2, ia, ib);
+        break;
+      case 3:
+        Kernels::template box_sums<3>(rz, hs, hc, j0, j2, ia, ib);
+        break;
+      default:
+        sums(ia, ib);
+    }
+    sums(hx0, ia);
+    sums(ib, hx1);
   }
 
   // Vertical pass: the smoothed depth of row y, the point moved along its ray to it, and
@@ -631,27 +663,31 @@ class EdgeDetector {
     const PixelRect sr = clip(raw, 1);
     parallel_rows(
         sr, [&](int part, int y0, int y1) { score_rows(scratch_[part], y0, y1, sr.x0, sr.x1); });
-    const int rows = r.y1 - r.y0;
-    if (worker_ && settings_.threads > 1 && rows * (r.x1 - r.x0) > 40000) {
-      const int mid = r.y0 + rows / 2;
-      std::size_t counts[2] = {0, 0};
-      auto job = [&](int part) {
-        const int a = part == 0 ? r.y0 : mid, b = part == 0 ? mid : r.y1;
-        for (int y = a; y < b; ++y)
-          edge_row(y, r.x0, r.x1, part_edges_[part].data(), counts[part]);
-      };
-      worker_->run(job);
-      for (int part = 0; part < 2; ++part) {
-        std::copy(part_edges_[part].begin(),
-                  part_edges_[part].begin() + std::ptrdiff_t(counts[part]),
-                  edges_.begin() + std::ptrdiff_t(edge_count_));
-        edge_count_ += counts[part];
-      }
-    } else {
+    if (r.empty()) return;
+    if (!parallel(r)) {
       std::size_t count = 0;
       for (int y = r.y0; y < r.y1; ++y)
         edge_row(y, r.x0, r.x1, edges_.data() + edge_count_, count);
       edge_count_ += count;
+      return;
+    }
+    // each chunk lists its edges at its own place, then they are joined in row order
+    const int rows = r.y1 - r.y0, size = chunk_rows(rows), chunks = (rows + size - 1) / size;
+    const std::size_t per_chunk = std::size_t(size) * std::size_t(r.x1 - r.x0);
+    auto job = [&](int, int c) {
+      const int a = r.y0 + c * size, b = std::min(r.y1, a + size);
+      std::size_t count = 0;
+      std::int32_t* out = chunk_edges_.data() + std::size_t(c) * per_chunk;
+      for (int y = a; y < b; ++y)
+        edge_row(y, r.x0, r.x1, out, count);
+      chunk_counts_[std::size_t(c)] = count;
+    };
+    worker_->run(job, chunks);
+    for (int c = 0; c < chunks; ++c) {
+      const std::int32_t* from = chunk_edges_.data() + std::size_t(c) * per_chunk;
+      const std::size_t n = chunk_counts_[std::size_t(c)];
+      std::copy(from, from + n, edges_.data() + edge_count_);
+      edge_count_ += n;
     }
   }
 
@@ -666,7 +702,8 @@ class EdgeDetector {
   std::vector<std::uint8_t> table_, labels_, axis_;
   Scratch scratch_[2];
   std::vector<std::int32_t> edges_;
-  std::vector<std::int32_t> part_edges_[2];
+  std::vector<std::int32_t> chunk_edges_;  // edges listed per chunk of rows (two threads)
+  std::vector<std::size_t> chunk_counts_;
   std::vector<PixelRect> rects_;
   std::vector<std::size_t> offsets_;
   std::size_t rect_count_ = 0, edge_count_ = 0;

@@ -59,6 +59,45 @@ struct EdgeKernels {
     Scalar inv_focal;     ///< 1 / focal length
   };
 
+  /// Points [a, b) of a row of xyz triples `stride` scalars apart (x at p[x * stride]),
+  /// NaN unless all three are finite and z > 0.
+  template <class In>
+  static void fetch(const In* __restrict p, std::ptrdiff_t stride, Scalar* __restrict rx,
+                    Scalar* __restrict ry, Scalar* __restrict rz, int a, int b) {
+    const Scalar big = std::numeric_limits<Scalar>::max(),
+                 none = std::numeric_limits<Scalar>::quiet_NaN();
+    for (int x = a; x < b; ++x) {
+      const In* q = p + std::ptrdiff_t(x) * stride;
+      const Scalar px = Scalar(q[0]), py = Scalar(q[1]), pz = Scalar(q[2]);
+      const bool ok = (std::abs(px) <= big) & (std::abs(py) <= big) & (pz > Scalar(0)) &
+                      (pz <= big);  // finite (NaN compares false)
+      rx[x] = pick(ok, px, none);
+      ry[x] = pick(ok, py, none);
+      rz[x] = pick(ok, pz, none);
+    }
+  }
+
+  /// The depth-aware horizontal box sums of half width S in one pass, for columns whose
+  /// window [x - S, x + S] is inside the row: as start_sums() and add_row_neighbour() for
+  /// d = -S..S, in the same order.
+  template <int S>
+  static void box_sums(const Scalar* __restrict z, Scalar* __restrict sum, Scalar* __restrict cnt,
+                       Scalar j0, Scalar j2, int a, int b) {
+    for (int x = a; x < b; ++x) {
+      const Scalar zc = z[x];
+      const Scalar lim = j0 + j2 * zc * zc;
+      Scalar s(0), c(0);
+      for (int d = -S; d <= S; ++d) {
+        const Scalar zj = z[x + d];
+        const bool ok = std::abs(zj - zc) < lim;
+        s += pick(ok, zj, Scalar(0));
+        c += pick(ok, Scalar(1), Scalar(0));
+      }
+      sum[x] = s;
+      cnt[x] = c;
+    }
+  }
+
   /// lim = j0 + j2 z^2 (the general depth jump); sum = cnt = 0.
   static void start_sums(const Scalar* __restrict z, Scalar* __restrict lim, Scalar* __restrict sum,
                          Scalar* __restrict cnt, Scalar j0, Scalar j2, int a, int b) {
