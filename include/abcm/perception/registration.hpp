@@ -162,7 +162,7 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
     // Accumulate in double: sums of ~1 m coordinates over many points.
     Eigen::Vector3d se = Eigen::Vector3d::Zero(), sc = Eigen::Vector3d::Zero();
     Eigen::Matrix3d sec = Eigen::Matrix3d::Zero();
-    double sq = 0.0, see = 0.0;
+    double see = 0.0;
     Index m = 0;
     for (Index k = 0; k < edges.cols(); ++k) {
       const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
@@ -176,7 +176,6 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
       sc += cd;
       sec += ed * cd.transpose();
       see += ed.squaredNorm();
-      sq += double(d2);
       ++m;
     }
     result.correspondences = m;
