@@ -233,12 +233,12 @@ class EdgeDetector {
   std::uint8_t label(Index i) const { return labels_[std::size_t(i)]; }
   /// Point of pixel index i after depth smoothing (NaN when missing).
   Vec3<Scalar> point(Index i) const {
-    const std::size_t k = std::size_t(i);
+    const std::size_t k = padded(i);
     return Vec3<Scalar>(Scalar(x_[k]), Scalar(y_[k]), Scalar(z_[k]));
   }
   /// Unit normal of pixel index i, oriented toward the camera (NaN when undefined).
   Vec3<Scalar> normal(Index i) const {
-    const std::size_t k = std::size_t(i);
+    const std::size_t k = padded(i);
     return Vec3<Scalar>(Scalar(nx_[k]), Scalar(ny_[k]), Scalar(nz_[k]));
   }
   /// Number of pixels with a valid normal inside the rectangles of the last frame.
@@ -278,14 +278,26 @@ class EdgeDetector {
     }
   };
 
+  // Buffers for a w x h frame. Points, normals and table bits have a border of `max_step`
+  // pixels (depth -infinity: no neighbour there, as outside the image in the original
+  // per-pixel tests), so that no neighbourhood needs a bounds check.
   void resize(Index w, Index h) {
-    if (w == width_ && h == height_) return;
+    const int pad = settings_.max_step;
+    if (w == width_ && h == height_ && pad == pad_) return;
     width_ = w;
     height_ = h;
-    const std::size_t n = std::size_t(w * h);
+    pad_ = pad;
+    padded_width_ = std::ptrdiff_t(w) + 2 * pad;
+    const std::size_t n = std::size_t(w * h),
+                      np = std::size_t(padded_width_) * std::size_t(h + 2 * pad);
     for (auto* b : {&x_, &y_, &z_, &nx_, &ny_, &nz_})
-      b->assign(n, nan());
-    table_.assign(n, 0);
+      b->assign(np, nan());
+    table_.assign(np, 0);
+    for (std::size_t i = 0; i < np; ++i) {
+      const std::ptrdiff_t u = std::ptrdiff_t(i) % padded_width_ - pad,
+                           v = std::ptrdiff_t(i) / padded_width_ - pad;
+      if (u < 0 || v < 0 || u >= w || v >= h) z_[i] = -std::numeric_limits<Real>::infinity();
+    }
     labels_.assign(n, 0);
     axis_.assign(n, 0);
     score_.assign(n, Real(1));
@@ -293,6 +305,12 @@ class EdgeDetector {
     chunk_edges_.resize(n);
     chunk_counts_.resize(std::size_t(h));
   }
+
+  // Index of pixel (x, y) in the padded buffers.
+  std::size_t padded(int x, int y) const {
+    return std::size_t((std::ptrdiff_t(y) + pad_) * padded_width_ + x + pad_);
+  }
+  std::size_t padded(Index i) const { return padded(int(i % width_), int(i / width_)); }
 
   PixelRect clip(const PixelRect& r, int margin) const {
     PixelRect c{std::max(0, r.x0 - margin), std::max(0, r.y0 - margin),
@@ -397,7 +415,7 @@ class EdgeDetector {
     Kernels::start_sums(zc, lim, sum, cnt, g.depth_jump, g.depth_jump_quadratic, x0, x1);
     for (int j = lo; j <= hi; ++j)
       Kernels::add_rows(ring(s.rz, j), zc, lim, ring(s.hs, j), ring(s.hc, j), sum, cnt, x0, x1);
-    const std::size_t base = std::size_t(y) * std::size_t(width_);
+    const std::size_t base = padded(0, y);
     Real *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
     Kernels::finish_smoothing(ring(s.rx, y), ring(s.ry, y), zc, sum, cnt, X, Y, Z, x0, x1);
     std::uint8_t* T = table_.data() + base;
@@ -409,23 +427,11 @@ class EdgeDetector {
     }
   }
 
-  bool near_at(std::size_t i) const { return (table_[i] & detail::kTableNear) != 0; }
-  const EdgeParameters<Real>& params(bool near) const { return real_[near ? 1 : 0]; }
-
-  // Pixel step of a metric radius at depth z (1 / z given): radius * focal / z, rounded.
-  int step_for(Real radius, Real inv_z) const {
-    const int s = int(radius * focal_ * inv_z + Real(0.5));
-    return std::min(std::max(s, 1), settings_.max_step);
-  }
-
-  static Real jump(const EdgeParameters<Real>& p, Real z) {
-    return p.depth_jump + p.depth_jump_quadratic * z * z;
-  }
-
-  // Per pixel of row `base` in [xa, xb): the step of `radius` (0 without depth), the depth
-  // jump threshold and the depth limit of neighbours at that step, from its parameter set.
+  // Per pixel of padded row `base` in [x0, x1): the step of `radius` (0 without depth), the
+  // depth jump threshold and the depth limit of neighbours at that step, from its
+  // parameter set.
   template <class Radius>
-  void row_steps(std::size_t base, int xa, int xb, Radius radius, Scratch& s) const {
+  void row_steps(std::size_t base, int x0, int x1, Radius radius, Scratch& s) const {
     const EdgeParameters<Real>&g = real_[0], &n = real_[1];
     typename Kernels::StepParameters sp{};
     sp.rf[0] = radius(g) * focal_;
@@ -437,101 +443,34 @@ class EdgeDetector {
     sp.max_step = Real(settings_.max_step);
     sp.inv_focal = inv_focal_;
     Kernels::steps(z_.data() + base, table_.data() + base, sp, s.steps.data(), s.r0.data(),
-                   s.r1.data(), xa, xb);
+                   s.r1.data(), x0, x1);
   }
 
-  // Interior columns of rows [max_step, height - max_step): every neighbourhood is inside.
-  void interior(int x0, int x1, int& xa, int& xb) const {
-    const int ms = settings_.max_step;
-    xa = std::min(std::max(x0, ms), x1);
-    xb = std::max(std::min(x1, int(width_) - ms), xa);
-  }
-  bool interior_row(int y) const {
-    return y >= settings_.max_step && y < int(height_) - settings_.max_step;
-  }
-
-  // Normals of rows [y0, y1), columns [x0, x1): vectorised in the interior (runs of pixels
-  // with the same step), pixel by pixel near the image border.
+  // Normals of rows [y0, y1), columns [x0, x1), in runs of pixels with the same step.
   void normal_rows(Scratch& s, int y0, int y1, int x0, int x1) {
-    int xa = 0, xb = 0;
-    interior(x0, x1, xa, xb);
-    const std::ptrdiff_t w = std::ptrdiff_t(width_);
+    const std::ptrdiff_t w = padded_width_;
     const Real tiny = abcm::detail::tiny_squared_norm<Real>() * Real(1e-6);
     for (int y = y0; y < y1; ++y) {
-      if (!interior_row(y) || xa == xb) {
-        for (int x = x0; x < x1; ++x)
-          normal_px(x, y);
-        continue;
-      }
-      for (int x = x0; x < xa; ++x)
-        normal_px(x, y);
-      for (int x = xb; x < x1; ++x)
-        normal_px(x, y);
-      const std::size_t base = std::size_t(y) * std::size_t(width_);
+      const std::size_t base = padded(0, y);
       row_steps(
-          base, xa, xb, [](const EdgeParameters<Real>& p) { return p.normal_radius; }, s);
+          base, x0, x1, [](const EdgeParameters<Real>& p) { return p.normal_radius; }, s);
       const Real *X = x_.data() + base, *Y = y_.data() + base, *Z = z_.data() + base;
       Real *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
       Real* len = s.r2.data();
-      Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
+      Kernels::for_runs(s.steps.data(), x0, x1, [&](int a, int b, int k) {
         Kernels::normal_run(X, Y, Z, s.r1.data(), NX, NY, NZ, len, std::ptrdiff_t(k),
                             std::ptrdiff_t(k) * w, tiny, a, b);
       });
-      Kernels::inverse_sqrt(len, xa, xb);
-      Kernels::orient_normals(X, Y, Z, len, NX, NY, NZ, xa, xb);
+      Kernels::inverse_sqrt(len, x0, x1);
+      Kernels::orient_normals(X, Y, Z, len, NX, NY, NZ, x0, x1);
     }
-  }
-
-  void normal_px(int x, int y) {
-    const std::size_t w = std::size_t(width_);
-    const std::size_t i = std::size_t(y) * w + std::size_t(x);
-    const Real z0 = z_[i];
-    nx_[i] = ny_[i] = nz_[i] = nan();
-    if (!(z0 > Real(0))) return;
-    const EdgeParameters<Real>& p = params(near_at(i));
-    const int k = step_for(p.normal_radius, Real(1) / z0);
-    // allowed depth change over k pixels: the jump threshold plus a 70 degree slope
-    const Real limit = jump(p, z0) + Real(2.75) * Real(k) * z0 * inv_focal_;
-    Real dx[3], dy[3];
-    if (!difference(i, k, x >= k, x + k < int(width_), limit, dx)) return;
-    if (!difference(i, std::ptrdiff_t(k) * std::ptrdiff_t(w), y >= k, y + k < int(height_), limit,
-                    dy))
-      return;
-    Real n0 = dy[1] * dx[2] - dy[2] * dx[1];
-    Real n1 = dy[2] * dx[0] - dy[0] * dx[2];
-    Real n2 = dy[0] * dx[1] - dy[1] * dx[0];
-    const Real len2 = n0 * n0 + n1 * n1 + n2 * n2;
-    if (!(len2 > abcm::detail::tiny_squared_norm<Real>() * Real(1e-6))) return;
-    Real inv = Real(1) / std::sqrt(len2);                         // one division, three products
-    if (n0 * x_[i] + n1 * y_[i] + n2 * z0 > Real(0)) inv = -inv;  // toward the camera
-    nx_[i] = n0 * inv;
-    ny_[i] = n1 * inv;
-    nz_[i] = n2 * inv;
-  }
-
-  // Difference along one axis: centred where both neighbours are consistent, else one-sided.
-  bool difference(std::size_t i, std::ptrdiff_t off, bool has_lo, bool has_hi, Real limit,
-                  Real d[3]) const {
-    const Real z0 = z_[i];
-    const std::size_t lo = std::size_t(std::ptrdiff_t(i) - off),
-                      hi = std::size_t(std::ptrdiff_t(i) + off);
-    const bool okl = has_lo && std::abs(z_[lo] - z0) < limit;  // NaN compares false
-    const bool okh = has_hi && std::abs(z_[hi] - z0) < limit;
-    const std::size_t a = okl ? lo : i, b = okh ? hi : i;
-    if (a == b) return false;
-    d[0] = x_[b] - x_[a];
-    d[1] = y_[b] - y_[a];
-    d[2] = z_[b] - z_[a];
-    return true;
   }
 
   // Pass 1 of the edges: depth edges, normal, near-table and contour flags, and the
   // normal-angle score (the smallest cosine between opposite neighbours' normals) with its
   // axis, for rows [y0, y1) and columns [x0, x1).
   void score_rows(Scratch& s, int y0, int y1, int x0, int x1) {
-    int xa = 0, xb = 0;
-    interior(x0, x1, xa, xb);
-    const std::ptrdiff_t w = std::ptrdiff_t(width_);
+    const std::ptrdiff_t w = padded_width_;
     const EdgeParameters<Real>&g = real_[0], &n = real_[1];
     auto enable = [](const EdgeParameters<Real>& p) {
       return std::uint8_t((p.depth_edges ? detail::kDepthOn : 0) |
@@ -541,93 +480,22 @@ class EdgeDetector {
     const std::uint8_t on[2] = {enable(g), std::uint8_t(enable(n) | kNearTable)};
     const std::uint8_t contour = n.contour_height > Real(0) ? kContourEdge : 0;
     for (int y = y0; y < y1; ++y) {
-      if (!interior_row(y) || xa == xb) {
-        for (int x = x0; x < x1; ++x)
-          score_px(x, y);
-        continue;
-      }
-      for (int x = x0; x < xa; ++x)
-        score_px(x, y);
-      for (int x = xb; x < x1; ++x)
-        score_px(x, y);
-      const std::size_t base = std::size_t(y) * std::size_t(width_);
+      const std::size_t base = padded(0, y), out = std::size_t(y) * std::size_t(width_);
       row_steps(
-          base, xa, xb, [](const EdgeParameters<Real>& p) { return p.edge_radius; }, s);
+          base, x0, x1, [](const EdgeParameters<Real>& p) { return p.edge_radius; }, s);
       const Real* Z = z_.data() + base;
-      Kernels::score_flags(table_.data() + base, w, on, contour, s.flags.data(), xa, xb);
-      Kernels::widen(s.flags.data(), s.m0.data(), xa, xb);
+      Kernels::score_flags(table_.data() + base, w, on, contour, s.flags.data(), x0, x1);
+      Kernels::widen(s.flags.data(), s.m0.data(), x0, x1);
       const Real *NX = nx_.data() + base, *NY = ny_.data() + base, *NZ = nz_.data() + base;
-      Kernels::for_runs(s.steps.data(), xa, xb, [&](int a, int b, int k) {
+      Kernels::for_runs(s.steps.data(), x0, x1, [&](int a, int b, int k) {
         Kernels::score_run(Z, NX, NY, NZ, s.r1.data(), s.r0.data(), s.m0.data(), w,
-                           std::ptrdiff_t(k), score_.data() + base, s.m1.data(), s.m2.data(),
+                           std::ptrdiff_t(k), score_.data() + out, s.m1.data(), s.m2.data(),
                            Mask(kNearTable | kContourEdge), Mask(kHasNormal), Mask(kDepthEdge), a,
                            b);
       });
-      Kernels::narrow(s.m2.data(), labels_.data() + base, xa, xb);
-      Kernels::narrow(s.m1.data(), axis_.data() + base, xa, xb);
+      Kernels::narrow(s.m2.data(), labels_.data() + out, x0, x1);
+      Kernels::narrow(s.m1.data(), axis_.data() + out, x0, x1);
     }
-  }
-
-  void score_px(int x, int y) {
-    const std::size_t w = std::size_t(width_);
-    const int W = int(width_), H = int(height_);
-    const std::size_t i = std::size_t(y) * w + std::size_t(x);
-    const Real z0 = z_[i];
-    std::uint8_t lab = 0;
-    Real score(1);
-    std::uint8_t axis = 0;
-    if (z0 > Real(0)) {
-      const bool near = near_at(i);
-      const EdgeParameters<Real>& p = params(near);
-      if (near) lab |= kNearTable;
-      const Real jmp = jump(p, z0);
-      if (nx_[i] == nx_[i]) lab |= kHasNormal;
-      if (p.depth_edges) {
-        // Discontinuity test at two pixels. A neighbour without depth makes an edge only
-        // when the pixel between is missing too (isolated dropouts are no silhouettes).
-        const std::size_t d = 2;
-        const Real far = std::numeric_limits<Real>::infinity();
-        const bool l = x >= 2, r = x + 2 < W, u = y >= 2, b = y + 2 < H;
-        const Real zl = l ? z_[i - d] : -far, zr = r ? z_[i + d] : -far;
-        const Real zu = u ? z_[i - d * w] : -far, zd = b ? z_[i + d * w] : -far;
-        const Real zl1 = l ? z_[i - 1] : -far, zr1 = r ? z_[i + 1] : -far;
-        const Real zu1 = u ? z_[i - w] : -far, zd1 = b ? z_[i + w] : -far;
-        // -far marks the image border, which is no edge; NaN fails `> 0`
-        auto is_edge = [&](Real zn, Real zn1) {
-          return zn - z0 > jmp || zn1 - z0 > jmp ||
-                 (p.missing_is_edge && zn != -far && !(zn > Real(0)) && !(zn1 > Real(0)));
-        };
-        if (is_edge(zl, zl1) || is_edge(zr, zr1) || is_edge(zu, zu1) || is_edge(zd, zd1))
-          lab |= kDepthEdge;
-      }
-      if (near && p.contour_height > Real(0) && (table_[i] & detail::kTableAbove)) {
-        auto below = [&](std::size_t j) { return (table_[j] & detail::kTableBelow) != 0; };
-        const bool nb[4] = {x > 0 && below(i - 1), x + 1 < W && below(i + 1), y > 0 && below(i - w),
-                            y + 1 < H && below(i + w)};
-        if (nb[0] || nb[1] || nb[2] || nb[3]) lab |= kContourEdge;
-      }
-      if (p.normal_edges) {
-        // Ueckermann et al.: the angle between the pixel's normal and its neighbours'
-        const int k = step_for(p.edge_radius, Real(1) / z0);
-        const Real limit = jmp + Real(2.75) * Real(k) * z0 * inv_focal_;
-        const bool ok[4] = {x >= k, x + k < W, y >= k, y + k < H};
-        const std::size_t kk = std::size_t(k);
-        const std::size_t nb[4] = {i - kk, i + kk, i - kk * w, i + kk * w};
-        for (int q = 0; q < 4; ++q) {
-          if (!ok[q]) continue;
-          const std::size_t j = nb[q];
-          if (!(std::abs(z_[j] - z0) < limit)) continue;
-          const Real c = nx_[i] * nx_[j] + ny_[i] * ny_[j] + nz_[i] * nz_[j];
-          if (c < score) {  // NaN normals compare false
-            score = c;
-            axis = std::uint8_t(q / 2);
-          }
-        }
-      }
-    }
-    labels_[i] = lab;
-    score_[i] = score;
-    axis_[i] = axis;
   }
 
   // Pass 2: normal edges where the score passes the threshold (and, thinned, is a local
@@ -694,7 +562,9 @@ class EdgeDetector {
   EdgeDetectorSettings<Scalar> settings_;
   std::unique_ptr<detail::WorkerPair> worker_;
   Index width_ = 0, height_ = 0;
-  EdgeParameters<Real> real_[2];  // general and near-table parameters in the working precision
+  int pad_ = 0;                      // border of the padded buffers
+  std::ptrdiff_t padded_width_ = 0;  // width + 2 pad
+  EdgeParameters<Real> real_[2];     // general and near-table parameters in the working precision
   Real table_normal_[3] = {0, 0, 1}, table_point_[3] = {0, 0, 0}, table_band_ = 0;
   Real focal_ = Real(525), inv_focal_ = Real(1) / Real(525);
   Real cos_max_[2] = {Real(0), Real(0)};

@@ -2,8 +2,8 @@
 /// @file edge_kernels.hpp
 /// @brief Row kernels of EdgeDetector: branch-free loops over contiguous pixels of one row
 /// (restrict pointers, every operation unconditional, selects instead of branches), so that
-/// the compiler vectorises them with the default x86-64 flags (SSE2). Each computes exactly
-/// what the detector's pixel-by-pixel code does for interior pixels, in the same order.
+/// the compiler vectorises them with the default x86-64 flags (SSE2). Neighbours are read
+/// without bounds checks: the detector's buffers have a border of depth -infinity.
 #pragma once
 
 #include <cmath>
@@ -69,8 +69,9 @@ struct EdgeKernels {
     for (int x = a; x < b; ++x) {
       const In* q = p + std::ptrdiff_t(x) * stride;
       const Scalar px = Scalar(q[0]), py = Scalar(q[1]), pz = Scalar(q[2]);
-      const bool ok = (std::abs(px) <= big) & (std::abs(py) <= big) & (pz > Scalar(0)) &
-                      (pz <= big);  // finite (NaN compares false)
+      const bool fx = std::abs(px) <= big, fy = std::abs(py) <= big;  // finite (NaN: false)
+      const bool fz = pz <= big, positive = pz > Scalar(0);
+      const bool ok = fx & fy & fz & positive;
       rx[x] = pick(ok, px, none);
       ry[x] = pick(ok, py, none);
       rz[x] = pick(ok, pz, none);
@@ -310,10 +311,16 @@ struct EdgeKernels {
       const Scalar z0 = Z[x], jmp = J[x], lim = L[x];
       const Mask f = pick(z0 > Scalar(0), F[x], Mask(0));
       const bool missing = (f & kMissingOn) != 0;
-      // depth discontinuities at one and two pixels (see EdgeDetector::score_px)
+      // Discontinuity test at two pixels. A neighbour without depth makes an edge only when
+      // the pixel between is missing too (isolated dropouts are no silhouettes). Beyond the
+      // image border (depth -inf) there is no edge, and a pixel one from the border has
+      // neither neighbour on that side.
+      const Scalar border = -std::numeric_limits<Scalar>::infinity();
       auto is_edge = [&](Scalar zn, Scalar zn1) {
+        const bool out = zn == border;
+        zn1 = pick(out, border, zn1);
         return (zn - z0 > jmp) | (zn1 - z0 > jmp) |
-               (missing & !(zn > Scalar(0)) & !(zn1 > Scalar(0)));
+               (missing & !out & !(zn > Scalar(0)) & !(zn1 > Scalar(0)));
       };
       const bool depth =
           ((f & kDepthOn) != 0) & (is_edge(Z[x - 2], Z[x - 1]) | is_edge(Z[x + 2], Z[x + 1]) |
