@@ -442,8 +442,12 @@ class EdgeDetector {
     sp.j2[1] = n.depth_jump_quadratic;
     sp.max_step = Real(settings_.max_step);
     sp.inv_focal = inv_focal_;
-    Kernels::steps(z_.data() + base, table_.data() + base, sp, s.steps.data(), s.r0.data(),
-                   s.r1.data(), x0, x1);
+    if (settings_.use_table)
+      Kernels::template steps<true>(z_.data() + base, table_.data() + base, sp, s.steps.data(),
+                                    s.r0.data(), s.r1.data(), x0, x1);
+    else
+      Kernels::template steps<false>(z_.data() + base, table_.data() + base, sp, s.steps.data(),
+                                     s.r0.data(), s.r1.data(), x0, x1);
   }
 
   // Normals of rows [y0, y1), columns [x0, x1), in runs of pixels with the same step.

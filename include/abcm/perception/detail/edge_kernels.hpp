@@ -167,6 +167,7 @@ struct EdgeKernels {
   /// Per pixel: the step K of a radius (rf / z rounded, in [1, max_step]; 0 without depth),
   /// the depth jump J of its parameter set and the depth limit L of neighbours at that step
   /// (J plus a 70 degree slope over K pixels).
+  template <bool Table>
   static void steps(const Scalar* __restrict Z, const std::uint8_t* __restrict T,
                     const StepParameters& p, std::int32_t* __restrict K, Scalar* __restrict J,
                     Scalar* __restrict L, int a, int b) {
@@ -174,7 +175,7 @@ struct EdgeKernels {
     const Scalar j20 = p.j2[0], j21 = p.j2[1], ms = p.max_step, inv_focal = p.inv_focal;
     for (int x = a; x < b; ++x) {
       const Scalar z0 = Z[x];
-      const bool near = (T[x] & kTableNear) != 0;
+      const bool near = Table && (T[x] & kTableNear) != 0;  // without a table: general
       const Scalar rf = pick(near, rf1, rf0), j0 = pick(near, j01, j00), j2 = pick(near, j21, j20);
       Scalar v = rf * (Scalar(1) / z0) + Scalar(0.5);
       v = pick(v >= Scalar(1), v, Scalar(1));  // also NaN
@@ -197,6 +198,15 @@ struct EdgeKernels {
       while (e < b && K[e] == 0)
         ++e;
       const int k = e < b ? K[e] : 1;
+#ifdef ABCM_PERCEPTION_SSE2
+      // four steps at a time while all are k or 0
+      const __m128i vk = _mm_set1_epi32(k), zero = _mm_setzero_si128();
+      for (; e + 4 <= b; e += 4) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(K + e));
+        const __m128i same = _mm_or_si128(_mm_cmpeq_epi32(v, vk), _mm_cmpeq_epi32(v, zero));
+        if (_mm_movemask_epi8(same) != 0xFFFF) break;
+      }
+#endif
       while (e < b && (K[e] == k || K[e] == 0))
         ++e;
       f(x, e, k);
