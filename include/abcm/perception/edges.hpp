@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -508,8 +509,25 @@ class EdgeDetector {
     const std::size_t w = std::size_t(width_);
     const int W = int(width_), H = int(height_);
     const bool thin = settings_.thin_edges;
+    const Real c_max = std::max(cos_max_[0], cos_max_[1]);
     for (int x = x0; x < x1; ++x) {
-      const std::size_t i = std::size_t(y) * w + std::size_t(x);
+      std::size_t i = std::size_t(y) * w + std::size_t(x);
+#ifdef ABCM_PERCEPTION_SSE2
+      if constexpr (std::is_same_v<Real, float>) {
+        // most pixels are no edge: skip four at a time when none is an edge candidate
+        // (score at least both thresholds) and none has an edge bit
+        for (; x + 4 <= x1; x += 4, i += 4) {
+          const __m128 c4 = _mm_loadu_ps(score_.data() + i);
+          std::uint32_t lab4;
+          std::memcpy(&lab4, labels_.data() + i, 4);
+          const std::uint32_t bits = kNormalEdge | kDepthEdge | kContourEdge;
+          if (_mm_movemask_ps(_mm_cmplt_ps(c4, _mm_set1_ps(c_max))) != 0 ||
+              (lab4 & (bits * 0x01010101u)) != 0)
+            break;
+        }
+        if (x >= x1) break;
+      }
+#endif
       std::uint8_t lab = labels_[i];
       const Real c = score_[i];
       if (!(lab & kDepthEdge) && c < cos_max_[(lab & kNearTable) ? 1 : 0]) {
