@@ -110,6 +110,11 @@ struct PixelRect {
 /// edge; and a *depth edge* when a neighbour is
 /// farther by more than \f$ j_0 + j_2 z^2 \f$ (the occluding side of a discontinuity) or has no
 /// depth. Pixels within `table_band` of the table plane use the second parameter set.
+///
+/// Each pass runs over rows in branch-free kernels (detail/edge_kernels.hpp) that the
+/// compiler vectorises; with `threads = 2` the rows are shared in chunks with one
+/// persistent helper thread. Results do not depend on the number of threads or on the
+/// rectangles a pixel's neighbourhood lies in.
 template <class Scalar_>
 class EdgeDetector {
  public:
@@ -280,8 +285,9 @@ class EdgeDetector {
   };
 
   // Buffers for a w x h frame. Points, normals and table bits have a border of `max_step`
-  // pixels (depth -infinity: no neighbour there, as outside the image in the original
-  // per-pixel tests), so that no neighbourhood needs a bounds check.
+  // pixels of depth -infinity, which every test treats as outside the image (no
+  // difference, no depth edge, no score there), so that no neighbourhood needs a bounds
+  // check.
   void resize(Index w, Index h) {
     const int pad = settings_.max_step;
     if (w == width_ && h == height_ && pad == pad_) return;
