@@ -20,11 +20,13 @@ namespace {
 const char* kUsage =
     "usage: abcm track --garment CATEGORY --scenario NAME [--seed S] [--frames N]\n"
     "                  [--occlusion FRACTION] [--config CONFIG] [--points N] [--no-noise]\n"
-    "                  [--out metrics.json]\n"
+    "                  [--camera overhead|oblique] [--out metrics.json]\n"
     "       abcm track --clouds DIR --model model.json [--out result.json]\n"
     "CONFIG: constrained (default), unconstrained, no-entanglement, stretch,\n"
     "        stretch-no-entanglement. --occlusion f: in every 10 frames the first 10 f put an\n"
-    "        occluder in front of the entry opening. model.json: {\"category\", \"entry\",\n"
+    "        occluder in front of the entry opening. --camera: the simulated Kinect, nearly\n"
+    "        overhead (default) or 44 degrees from vertical like the real recordings.\n"
+    "        model.json: {\"category\", \"entry\",\n"
     "        \"center\": [x,y,z], \"openings\": [{\"name\", \"points\": [[x..],[y..],[z..]]}],\n"
     "        \"branches\": [[[x..],[y..],[z..]], ...], optional \"intrinsics\": {fx,fy,cx,cy}},\n"
     "        camera frame, metres.\n";
@@ -103,6 +105,7 @@ int run_track(const std::vector<std::string>& args) {
   parser.value("--seed", opt.seed).value("--frames", opt.frames);
   parser.value("--occlusion", opt.occlusion).value("--config", opt.config);
   parser.value("--points", opt.points).flag("--no-noise", opt.noise, false);
+  parser.value("--camera", opt.camera);
   parser.value("--out", out).value("--clouds", clouds).value("--model", model);
   if (!parser.parse(args)) return 0;
   try {

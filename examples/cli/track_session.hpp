@@ -318,6 +318,7 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                            {"scenario", opt.scenario},
                            {"seed", double(opt.seed)},
                            {"config", opt.config},
+                           {"camera", opt.camera},
                            {"occlusion", opt.occlusion},
                            {"frames", frames},
                            {"summary", summary}});
