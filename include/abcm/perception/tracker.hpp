@@ -44,10 +44,11 @@ struct TrackerSettings {
   Scalar icp_min_improvement = Scalar(0.8);
   /// ...and rotates by at most this angle (radians) in one frame.
   Scalar icp_max_rotation = Scalar(EIGEN_PI);
-  /// Free-space step (not in the paper; 0 = off): a model point the camera sees through -
-  /// every valid pixel within `free_space_window` of its projection shows a surface farther
-  /// than the point by more than this (m) - cannot be on the garment, and moves along its
-  /// view ray toward the nearest of those surfaces (by `free_space_gain` of the way). It is
+  /// Free-space step (not in the paper; 0 = off): a model point without edge points in its
+  /// Voronoi region that the camera sees through - every pixel within `free_space_window`
+  /// of its projection has depth and shows a surface farther than the point by more than
+  /// this (m) - cannot be on the garment, and moves along its view ray toward the nearest
+  /// of those surfaces (by `free_space_gain` of the way). It is
   /// what brings an opening down when the garment falls: the fallen rim leaves no edges
   /// within `range` of the model, but the table is seen right through the model's points.
   Scalar free_space_margin = Scalar(0.02);
