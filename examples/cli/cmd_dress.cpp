@@ -40,23 +40,6 @@ struct AttemptRecord {
   double max_tip_error_mm = 0;
 };
 
-/// World (robot) pose of the table frame: the robot stands at the waist side of the table,
-/// facing the garment, so that the dressing path runs along the world +x axis in front of
-/// the right arm (Sec. VIII-C set-up), 0.25 m above the arms' bases.
-Iso robot_from_table(const abcm::DressingPath<double>& path) {
-  Eigen::Vector3d d = path.points.col(path.points.cols() - 1) - path.points.col(0);
-  d.z() = 0;
-  if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitX();
-  d.normalize();
-  Iso T = Iso::Identity();
-  T.linear().row(0) = d.transpose();
-  T.linear().row(1) = Eigen::Vector3d::UnitZ().cross(d).transpose();
-  T.linear().row(2) = Eigen::Vector3d::UnitZ().transpose();
-  const Eigen::Vector3d start = T.linear() * path.points.col(0);
-  T.translation() = Eigen::Vector3d(0.40, -0.1, 0.25) - Eigen::Vector3d(start.x(), start.y(), 0);
-  return T;
-}
-
 /// Points of an organized camera-frame cloud in the table frame (NaN columns kept).
 abcm::Points3<double> cloud_in_table(const abcm::io::PointCloud<double>& cloud,
                                      const abcm::sim::Camera<double>& cam) {
@@ -125,7 +108,10 @@ AttemptRecord run_attempt(const DressOptions& opt, bool slip,
       // Step 2a: the trajectory from the skeleton model, static from now on (Sec. VIII-C).
       rec.open_frame = f;
       const auto path = abcm::dressing_path(garment, target);
-      const Iso world = robot_from_table(path);
+      // The robot stands at the waist side of the table (Sec. VIII-C set-up): the waist
+      // midway between the arms, 0.65 m in front of their bases, the path running away
+      // from the robot inside the right arm's workspace.
+      const Iso world = abcm::robot::table_pose_for_path(path);
       for (const auto& w : abcm::robot::rod_waypoints(path, waypoint_step, 0.08))
         waypoints.push_back({world * w.tip, world.linear() * w.axis});
       Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);

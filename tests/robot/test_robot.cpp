@@ -256,3 +256,59 @@ TEST_CASE("rod waypoints follow a pant leg's dressing path and the arm can slide
   }
   CHECK_THROWS_AS(abcm::robot::rod_waypoints(path, 0.0), std::invalid_argument);
 }
+
+TEST_CASE("a rod path laid out by table_pose_for_path is fully reachable by the rod arm",
+          "[robot]") {
+  abcm::Garment<double> pants(abcm::default_garment_geometry<double>(abcm::GarmentCategory::Pants));
+  const Index leg = pants.find_opening("left_leg");
+  REQUIRE(leg >= 0);
+  const auto flat = abcm::dressing_path(pants, leg);
+  // The path of the lifted waist (as in `abcm dress`): the entry raised above the table.
+  auto lifted = flat;
+  lifted.points(2, 0) += 0.08;
+  lifted.points(2, 1) += 0.04;
+  lifted.start_tangent = (lifted.points.col(1) - lifted.points.col(0)).normalized();
+  const auto arms = abcm::robot::DualArm<double>::side_by_side();
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
+  q0[1] = 0.6;
+  q0[3] = 1.2;
+  q0[5] = 0.8;
+  auto plan_for = [&](const abcm::DressingPath<double>& path, const Eigen::Vector3d& entry,
+                      std::vector<abcm::robot::RodWaypoint<double>>& placed) {
+    const Iso world = abcm::robot::table_pose_for_path(path, entry);
+    // the table stays horizontal, the path start goes to the entry position
+    CHECK((world.linear().col(2) - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+    const Eigen::Vector3d s = world * Eigen::Vector3d(path.points.col(0));
+    CHECK((s.head<2>() - entry.head<2>()).norm() < 1e-12);
+    const Eigen::Vector3d e = world * Eigen::Vector3d(path.points.col(path.points.cols() - 1));
+    CHECK(e.x() > s.x() + 0.3);  // the path runs away from the robot
+    placed.clear();
+    for (const auto& w : abcm::robot::rod_waypoints(path, 0.01, 0.08))
+      placed.push_back({world * w.tip, world.linear() * w.axis});
+    return abcm::robot::plan_rod_motion(arms.right, placed, q0);
+  };
+  const Eigen::Vector3d entry(0.10, 0.0, 0.25);  // the default placement
+  const abcm::DressingPath<double>* paths[] = {&flat, &lifted};
+  for (const auto* path : paths) {
+    std::vector<abcm::robot::RodWaypoint<double>> placed;
+    const auto plan = plan_for(*path, entry, placed);
+    INFO("max tip error " << plan.max_position_error << " m, axis error " << plan.max_axis_error);
+    CHECK(plan.complete());
+    CHECK(plan.max_position_error < 1e-3);
+    CHECK(plan.max_axis_error < 1e-2);
+    for (std::size_t k = 0; k < plan.joints.size(); ++k) {
+      CHECK(arms.right.within_limits(plan.joints[k]));
+      const auto T = arms.right.forward(plan.joints[k]);
+      CHECK((T.translation() - placed[k].tip).norm() < 1e-3);
+      CHECK(T.linear().col(2).dot(placed[k].axis) > 0.999);
+    }
+  }
+  // The former placement (waist 0.95 m in front of the bases) puts the far end of the path
+  // out of the arm's reach: the IK stops short there.
+  std::vector<abcm::robot::RodWaypoint<double>> placed;
+  const auto far = plan_for(flat, Eigen::Vector3d(0.40, -0.1, 0.25), placed);
+  CHECK_FALSE(far.complete());
+  CHECK(far.max_position_error > 0.01);
+  CHECK_THROWS_AS(abcm::robot::table_pose_for_path(abcm::DressingPath<double>{}),
+                  std::invalid_argument);
+}

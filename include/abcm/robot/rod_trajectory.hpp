@@ -54,6 +54,37 @@ std::vector<RodWaypoint<Scalar>> rod_waypoints(const DressingPath<Scalar>& path,
   return out;
 }
 
+/// @brief World pose of the table frame that lays `path` out in front of the rod arm of
+/// DualArm::side_by_side() (Sec. VIII-C set-up): the table plane stays horizontal, the
+/// path's horizontal start-to-end direction becomes the world +x axis (away from the
+/// robot, which stands at the waist side of the table), and the path start (the entry
+/// opening's centre) goes to `entry` in x and y; table heights are kept, shifted by
+/// `entry.z()`.
+///
+/// The default `entry` (0.10, 0, 0.25) m puts the waist midway between the two arms,
+/// 0.65 m in front of their bases and 0.25 m above them. A rod tip at 0.55 to 1.3 m in
+/// front of the right arm's base then has the flange (0.45 m behind the tip for the
+/// default rod_tool()) between the inner bound set by the elbow limit and the arm's reach.
+template <class Scalar>
+typename SerialChain<Scalar>::Isometry table_pose_for_path(
+    const DressingPath<Scalar>& path,
+    const Vec3<Scalar>& entry = Vec3<Scalar>(Scalar(0.10), Scalar(0), Scalar(0.25))) {
+  using Iso = typename SerialChain<Scalar>::Isometry;
+  if (path.points.cols() < 1 || !path.points.allFinite() || !entry.allFinite())
+    throw std::invalid_argument("abcm::robot::table_pose_for_path: need a finite path");
+  Vec3<Scalar> d = path.points.col(path.points.cols() - 1) - path.points.col(0);
+  d.z() = Scalar(0);
+  if (!(d.norm() > Scalar(1e-6))) d = Vec3<Scalar>::UnitX();
+  d.normalize();
+  Iso T = Iso::Identity();
+  T.linear().row(0) = d.transpose();
+  T.linear().row(1) = Vec3<Scalar>::UnitZ().cross(d).transpose();
+  T.linear().row(2) = Vec3<Scalar>::UnitZ().transpose();
+  const Vec3<Scalar> start = T.linear() * path.points.col(0);
+  T.translation() = entry - Vec3<Scalar>(start.x(), start.y(), Scalar(0));
+  return T;
+}
+
 /// @brief Joint trajectory of the rod-holding arm through `waypoints` (tool centre point =
 /// rod tip, IkMode::PositionAndAxis), each IK warm-started from the previous solution.
 template <class Scalar>
