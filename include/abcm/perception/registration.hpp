@@ -93,6 +93,21 @@ Scalar closest_on_loop(const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& e, Ve
   return best;
 }
 
+/// Calls `f(e, c, d2)` for every finite point `e` of `edges` (3 x M) with its closest point
+/// `c` on the closed polyline `P` and their squared distance `d2`.
+template <class DP, class DE, class F>
+void for_each_closest(const Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& edges, F&& f) {
+  using Scalar = typename DP::Scalar;
+  for (Index k = 0; k < edges.cols(); ++k) {
+    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+    if (!e.allFinite()) continue;
+    Vec3<Scalar> c;
+    Index nearest;
+    const Scalar d2 = closest_on_loop(P, e, c, nearest);
+    f(e, c, d2);
+  }
+}
+
 /// \f$ \sqrt{\frac{1}{M}\sum_k \min(d_k^2, \tau^2)} \f$: the truncated RMS distance of the M
 /// finite points of `edges` to the closed polyline `P` (`max_d2` = \f$ \tau^2 \f$).
 template <class DP, class DE, class Scalar>
@@ -100,15 +115,10 @@ Scalar truncated_rms(const Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>
                      Scalar max_d2) {
   double sq = 0.0;
   Index m = 0;
-  for (Index k = 0; k < edges.cols(); ++k) {
-    const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
-    if (!e.allFinite()) continue;
-    Vec3<Scalar> c;
-    Index nearest;
-    const Scalar d2 = closest_on_loop(P, e, c, nearest);
+  for_each_closest(P, edges, [&](const Vec3<Scalar>&, const Vec3<Scalar>&, Scalar d2) {
     sq += double(std::min(d2, max_d2));
     ++m;
-  }
+  });
   return Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
 }
 
@@ -164,20 +174,16 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
     Eigen::Matrix3d sec = Eigen::Matrix3d::Zero();
     double see = 0.0;
     Index m = 0;
-    for (Index k = 0; k < edges.cols(); ++k) {
-      const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
-      if (!e.allFinite()) continue;
-      Vec3<Scalar> c;
-      Index nearest;
-      const Scalar d2 = detail::closest_on_loop(model, e, c, nearest);
-      if (!(d2 <= round_d2)) continue;
-      const Eigen::Vector3d ed = e.template cast<double>(), cd = c.template cast<double>();
-      se += ed;
-      sc += cd;
-      sec += ed * cd.transpose();
-      see += ed.squaredNorm();
-      ++m;
-    }
+    detail::for_each_closest(
+        model, edges, [&](const Vec3<Scalar>& e, const Vec3<Scalar>& c, Scalar d2) {
+          if (!(d2 <= round_d2)) return;
+          const Eigen::Vector3d ed = e.template cast<double>(), cd = c.template cast<double>();
+          se += ed;
+          sc += cd;
+          sec += ed * cd.transpose();
+          see += ed.squaredNorm();
+          ++m;
+        });
     result.correspondences = m;
     if (m < std::max(3, settings.min_correspondences)) break;
     const Eigen::Vector3d me = se / double(m), mc = sc / double(m);
