@@ -146,13 +146,20 @@ TEST_CASE("edges: thresholds are metric, two threads agree, ROI matches full fra
   CHECK(in_full > 200);
 }
 
+namespace {
+// A 4 mm thick cloth disc of radius 0.1 m lying on a table 1 m from the camera.
+constexpr double kDiscTable = 1.0;
+Eigen::Matrix<float, 3, Eigen::Dynamic> flat_disc_scene() {
+  return abcm_test::render({{{0.0, 0.0, kDiscTable - 0.004}, Eigen::Vector3d::UnitZ(), 0.0, 0.1}},
+                           kDiscTable, 640, 480, 0.0005, 4);
+}
+}  // namespace
+
 TEST_CASE("edges: the near-table parameter set finds the weak edge of flat cloth",
           "[perception][edges]") {
   // A 4 mm thick cloth disc lying on the table: too weak for the general parameters.
-  const double table = 1.0;
-  const auto xyz =
-      abcm_test::render({{{0.0, 0.0, table - 0.004}, Eigen::Vector3d::UnitZ(), 0.0, 0.1}}, table,
-                        640, 480, 0.0005, 4);
+  const double table = kDiscTable;
+  const auto xyz = flat_disc_scene();
   const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
   auto count_rim = [&](const ap::EdgeDetector<float>& det) {
     std::size_t n = 0;
@@ -178,10 +185,8 @@ TEST_CASE("edges: near the table the contour lies on the step, normal edges stra
           "[perception][edges]") {
   // The same 4 mm cloth disc (radius 0.1 m): the contour edges of the near-table set lie on
   // its rim; normal-angle differences find the step at about `edge_radius` to either side.
-  const double table = 1.0;
-  const auto xyz =
-      abcm_test::render({{{0.0, 0.0, table - 0.004}, Eigen::Vector3d::UnitZ(), 0.0, 0.1}}, table,
-                        640, 480, 0.0005, 4);
+  const double table = kDiscTable;
+  const auto xyz = flat_disc_scene();
   const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
   // mean |r - 0.1| and count of the edge points within 3 cm of the rim
   auto rim_offset = [&](const ap::EdgeDetector<float>& det, std::size_t& n) {

@@ -40,7 +40,7 @@ PerOpening run(const std::string& scenario, int frames, std::uint64_t seed,
 TEST_CASE("simulated tracking: pants lying still stay on their openings, flat",
           "[perception][simulated]") {
   abcm::cli::TrackSummary s;
-  const auto r = run("flat", 30, 1, s);
+  run("flat", 30, 1, s);
   INFO("mean " << s.error_mean << " mm, S error " << s.s_error_mean);
   CHECK(s.error_mean < 6.0);
   CHECK(s.s_error_mean < 0.06);
@@ -50,7 +50,7 @@ TEST_CASE("simulated tracking: pants lying still stay on their openings, flat",
 TEST_CASE("simulated tracking: the dressing lift opens the waist and the model follows",
           "[perception][simulated]") {
   abcm::cli::TrackSummary s;
-  const auto r = run("dress", 90, 1, s);
+  run("dress", 90, 1, s);
   INFO("mean " << s.error_mean << " mm, max " << s.error_max << " mm, S error " << s.s_error_mean);
   CHECK(s.error_mean < 8.0);
   CHECK(s.s_error_mean < 0.08);

@@ -179,8 +179,6 @@ class Tracker {
         P.colwise() += settings_.prediction * velocity_.col(Index(k));
       }
     diag_.occluded_openings = 0;
-    const Eigen::Matrix<Scalar, 3, 3>& R = settings_.camera_rotation;
-    const Vec3<Scalar>& t = settings_.camera_translation;
     const auto& K = settings_.intrinsics;
     const int W = int(cloud.width()), H = int(cloud.height());
 
@@ -193,7 +191,7 @@ class Tracker {
              vmax = -umin, zmin = umin;
       int in_front = 0;
       for (Index i = 0; i < P.cols(); ++i) {
-        const Vec3<Scalar> pc = R.transpose() * (Vec3<Scalar>(P.col(i)) - t);
+        const Vec3<Scalar> pc = to_camera(P.col(i));
         Scalar u, v;
         if (!K.project(pc, u, v)) continue;
         umin = std::min(umin, u);
@@ -319,7 +317,7 @@ class Tracker {
                    Vec3<Scalar>* out = nullptr) const {
     const Vec3<Scalar> pc = detector_.point(pixel);
     if (!pc.allFinite()) return false;
-    const Vec3<Scalar> q = settings_.camera_rotation * pc + settings_.camera_translation;
+    const Vec3<Scalar> q = to_model(pc);
     Scalar d2;
     detail::nearest_point(P, q, d2);
     if (!(d2 <= range2)) return false;
@@ -327,18 +325,25 @@ class Tracker {
     return true;
   }
 
+  // Model frame -> camera frame, and back (the camera pose of the settings).
+  template <class DP>
+  Vec3<Scalar> to_camera(const Eigen::MatrixBase<DP>& p) const {
+    return settings_.camera_rotation.transpose() * (Vec3<Scalar>(p) - settings_.camera_translation);
+  }
+  Vec3<Scalar> to_model(const Vec3<Scalar>& pc) const {
+    return settings_.camera_rotation * pc + settings_.camera_translation;
+  }
+
   // The free-space step for the model points P (model frame) of one opening, skipping the
   // points with a non-zero `edge_counts` entry (when given); returns the number moved.
   template <class DP, class Cloud>
   int free_space_step(Eigen::MatrixBase<DP>& P, const Cloud& cloud, const int* edge_counts) const {
-    const Eigen::Matrix<Scalar, 3, 3>& R = settings_.camera_rotation;
-    const Vec3<Scalar>& t = settings_.camera_translation;
     const auto& K = settings_.intrinsics;
     const int W = int(cloud.width()), H = int(cloud.height()), r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;
-      const Vec3<Scalar> pc = R.transpose() * (Vec3<Scalar>(P.col(i)) - t);
+      const Vec3<Scalar> pc = to_camera(P.col(i));
       Scalar u, v;
       if (!K.project(pc, u, v)) continue;
       const int ui = int(std::lround(u)), vi = int(std::lround(v));
@@ -357,7 +362,7 @@ class Tracker {
         }
       if (!through) continue;
       const Scalar scale = Scalar(1) + settings_.free_space_gain * (nearest - pc(2)) / pc(2);
-      P.col(i) = R * (pc * scale) + t;
+      P.col(i) = to_model(pc * scale);
       ++moved;
     }
     return moved;
