@@ -143,6 +143,14 @@ int run_track(const std::vector<std::string>& args) {
         summary.ms_per_frame, summary.entangled_fraction);
     if (opt.occlusion > 0) std::printf("; recovery %d frames", summary.recovery_frames_max);
     std::printf("\n");
+    for (std::size_t k = 0; k < names.size(); ++k)
+      std::printf(
+          "  %s: boundary error %.2f mm mean; edge coverage %.2f (rim within 1 cm of an "
+          "edge)\n",
+          names[k].c_str(), summary.opening_error_mean[k], summary.opening_coverage_mean[k]);
+    std::printf("  observable opening-frames (coverage >= %.1f): %d, boundary error %.2f mm mean\n",
+                abcm::cli::kObservableCoverage, summary.observable_samples,
+                summary.observable_error_mean);
     if (!out.empty())
       abcm::io::write_json(out, abcm::cli::tracking_json(opt, metrics, summary, names));
     return 0;

@@ -131,6 +131,8 @@ struct OpeningMetrics {
   int edge_points = 0;        ///< edge points used
   bool icp_accepted = false;  ///< the reverse ICP motion was kept
   int free_space_moved = 0;   ///< model points moved out of observed free space
+  /// fraction of the true loop's vertices with a (full-frame) edge point within 1 cm
+  double edge_coverage = 0;
 };
 
 /// Metrics of one frame.
@@ -148,7 +150,18 @@ struct TrackSummary {
   double entangled_fraction = 0;
   int recovery_frames_max = 0;
   int frames = 0;
+  /// per opening: mean boundary error (mm) and mean edge coverage over all frames
+  std::vector<double> opening_error_mean, opening_coverage_mean;
+  /// mean boundary error (mm) over the opening-frames whose edge coverage is at least
+  /// kObservableCoverage, and their number
+  double observable_error_mean = 0;
+  int observable_samples = 0;
 };
+
+/// Edge coverage from which an opening-frame counts as observable in TrackSummary.
+constexpr double kObservableCoverage = 0.8;
+/// Radius of the edge coverage in the metrics (m).
+constexpr double kCoverageRadius = 0.01;
 
 /// @brief Occluder schedule of `--occlusion f`: in every block of 10 frames, the first
 /// round(10 f) frames (from frame 10 on) are occluded.
@@ -195,9 +208,16 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   auto settings = tracker_settings(scenario.camera());
   if (opt.tune) opt.tune(settings);
   perception::Tracker<double> tracker(settings);
+  // a full-frame detector with the tracker's settings measures how much of each true loop
+  // the edges show, wherever the model is
+  perception::EdgeDetector<double> observer(settings.edges);
+  Points3<double> observed;
   const std::size_t n_open = frame.truth.openings.size();
   metrics.clear();
   TrackSummary sum;
+  sum.opening_error_mean.assign(n_open, 0.0);
+  sum.opening_coverage_mean.assign(n_open, 0.0);
+  double observable_sum = 0;
   double err_sum = 0, s_err_sum = 0, ms_sum = 0;
   int samples = 0, entangled = 0;
   std::vector<std::uint8_t> mask;
@@ -224,6 +244,11 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     const auto cloud = perception::OrganizedCloud<double>::from_packed(
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
     const auto& d = tracker.track(garment, cloud, opt.use_mask ? mask.data() : nullptr);
+    observer.detect(cloud, settings.intrinsics);
+    observed.resize(3, Index(observer.edge_count()));
+    for (std::size_t e = 0; e < observer.edge_count(); ++e)
+      observed.col(Index(e)) = settings.camera_rotation * observer.point(observer.edges()[e]) +
+                               settings.camera_translation;
     FrameMetrics fm;
     fm.frame = f;
     fm.ms = d.ms_total;
@@ -241,6 +266,13 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
       om.edge_points = d.openings[k].edge_points;
       om.icp_accepted = d.openings[k].icp_accepted;
       om.free_space_moved = d.openings[k].free_space_moved;
+      om.edge_coverage = perception::edge_coverage(truth.loop_table, observed, kCoverageRadius);
+      sum.opening_error_mean[k] += om.error_mm / opt.frames;
+      sum.opening_coverage_mean[k] += om.edge_coverage / opt.frames;
+      if (om.edge_coverage >= kObservableCoverage) {
+        observable_sum += om.error_mm;
+        ++sum.observable_samples;
+      }
       err_sum += om.error_mm;
       s_err_sum += std::abs(om.s - om.s_true);
       sum.error_max = std::max(sum.error_max, om.error_mm);
@@ -279,6 +311,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   sum.s_error_mean = samples ? s_err_sum / samples : 0;
   sum.ms_per_frame = opt.frames ? ms_sum / opt.frames : 0;
   sum.entangled_fraction = samples ? double(entangled) / samples : 0;
+  sum.observable_error_mean = sum.observable_samples ? observable_sum / sum.observable_samples : 0;
   return sum;
 }
 
@@ -299,7 +332,8 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                                       {"occluder", o.injected},
                                       {"edge_points", o.edge_points},
                                       {"icp_accepted", o.icp_accepted},
-                                      {"free_space_moved", o.free_space_moved}}));
+                                      {"free_space_moved", o.free_space_moved},
+                                      {"edge_coverage", o.edge_coverage}}));
     }
     frames.push_back(io::Json::object({{"frame", fm.frame},
                                        {"ms", fm.ms},
@@ -313,6 +347,16 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                                        {"ms_per_frame", s.ms_per_frame},
                                        {"entangled_fraction", s.entangled_fraction},
                                        {"frames", s.frames}});
+  io::Json per_opening = io::Json::array();
+  for (std::size_t k = 0; k < s.opening_error_mean.size(); ++k)
+    per_opening.push_back(io::Json::object({{"name", k < names.size() ? names[k] : std::string()},
+                                            {"boundary_error_mm_mean", s.opening_error_mean[k]},
+                                            {"edge_coverage_mean", s.opening_coverage_mean[k]}}));
+  summary.set("openings", per_opening);
+  // the error where the camera shows the rim: at least kObservableCoverage of it within
+  // kCoverageRadius of an edge point
+  summary.set("boundary_error_mm_mean_observable", s.observable_error_mean);
+  summary.set("observable_opening_frames", s.observable_samples);
   if (opt.occlusion > 0) summary.set("recovery_frames_max", s.recovery_frames_max);
   return io::Json::object({{"garment", opt.category},
                            {"scenario", opt.scenario},

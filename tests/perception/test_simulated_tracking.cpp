@@ -9,30 +9,23 @@
 
 namespace {
 
-struct PerOpening {
-  std::vector<double> error_mm;  // mean boundary error per opening (mm)
-  std::vector<double> s_error;   // mean |S - S_true| per opening
-};
-
-PerOpening run(const std::string& scenario, int frames, std::uint64_t seed,
-               abcm::cli::TrackSummary& summary) {
+// Runs `scenario` and returns the mean |S - S_true| of every opening (the summary has the
+// per-opening boundary errors and edge coverages).
+std::vector<double> run(const std::string& scenario, int frames, std::uint64_t seed,
+                        abcm::cli::TrackSummary& summary) {
   abcm::cli::TrackOptions opt;
   opt.scenario = scenario;
   opt.frames = frames;
   opt.seed = seed;
   std::vector<abcm::cli::FrameMetrics> metrics;
   summary = abcm::cli::run_tracking(opt, metrics);
-  PerOpening r;
-  const std::size_t n = metrics.front().openings.size();
-  r.error_mm.assign(n, 0.0);
-  r.s_error.assign(n, 0.0);
+  std::vector<double> s_error(metrics.front().openings.size(), 0.0);
   for (const auto& fm : metrics)
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < s_error.size(); ++k) {
       REQUIRE(std::isfinite(fm.openings[k].error_mm));
-      r.error_mm[k] += fm.openings[k].error_mm / double(metrics.size());
-      r.s_error[k] += std::abs(fm.openings[k].s - fm.openings[k].s_true) / double(metrics.size());
+      s_error[k] += std::abs(fm.openings[k].s - fm.openings[k].s_true) / double(metrics.size());
     }
-  return r;
+  return s_error;
 }
 
 }  // namespace
@@ -60,14 +53,25 @@ TEST_CASE("simulated tracking: the dressing lift opens the waist and the model f
 TEST_CASE("simulated tracking: lift keeps the legs; the lifted waist is the known miss",
           "[perception][simulated]") {
   abcm::cli::TrackSummary s;
-  const auto r = run("lift", 120, 1, s);
-  INFO("waist " << r.error_mm[0] << " mm, legs " << r.error_mm[1] << " / " << r.error_mm[2]
-                << " mm; S errors " << r.s_error[0] << " " << r.s_error[1] << " " << r.s_error[2]);
-  REQUIRE(r.error_mm.size() == 3);
-  CHECK(r.error_mm[1] < 7.0);
-  CHECK(r.error_mm[2] < 7.0);
-  CHECK(r.s_error[1] < 0.1);
-  CHECK(r.s_error[2] < 0.1);
+  const auto s_error = run("lift", 120, 1, s);
+  REQUIRE(s_error.size() == 3);
+  const auto& err = s.opening_error_mean;
+  const auto& cov = s.opening_coverage_mean;
+  INFO("waist " << err[0] << " mm, legs " << err[1] << " / " << err[2] << " mm; S errors "
+                << s_error[0] << " " << s_error[1] << " " << s_error[2] << "; edge coverage "
+                << cov[0] << " " << cov[1] << " " << cov[2] << "; observable "
+                << s.observable_error_mean << " mm over " << s.observable_samples);
+  CHECK(err[1] < 7.0);
+  CHECK(err[2] < 7.0);
+  CHECK(s_error[1] < 0.1);
+  CHECK(s_error[2] < 0.1);
   CHECK(s.error_mean < 30.0);
   CHECK(s.s_error_mean < 0.15);
+  // why the waist is the miss: the edges show only about half of the lifted rim, the whole
+  // of each leg; where at least 80 % of a rim is shown, the error meets the issue's 5 mm
+  CHECK(cov[0] < 0.7);
+  CHECK(cov[1] > 0.95);
+  CHECK(cov[2] > 0.95);
+  CHECK(s.observable_samples > 240);
+  CHECK(s.observable_error_mean < 5.0);
 }

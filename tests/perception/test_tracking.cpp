@@ -248,3 +248,21 @@ TEST_CASE("tracker: free space brings down an opening the camera sees through",
   CHECK(z_on > c.z() + 0.08);
   CHECK(z_on < table + 1e-6);
 }
+
+TEST_CASE("edge coverage: the fraction of a loop with an edge point within the radius",
+          "[perception][metrics]") {
+  const auto loop = circle(8, 0.10, Eigen::Vector3d::Zero());
+  abcm::Points3<double> edges(3, 3);
+  edges.col(0) = loop.col(0) + Eigen::Vector3d(0.005, 0, 0);  // covers vertex 0
+  edges.col(1) = loop.col(4) + Eigen::Vector3d(0, 0, 0.009);  // covers vertex 4
+  edges.col(2) = loop.col(2) + Eigen::Vector3d(0, 0, 0.02);   // too far from vertex 2
+  CHECK(ap::edge_coverage(loop, edges, 0.01) == Approx(2.0 / 8.0));
+  CHECK(ap::edge_coverage(loop, edges, 0.03) == Approx(3.0 / 8.0));
+  edges(0, 0) = std::numeric_limits<double>::quiet_NaN();  // skipped, not a crash
+  CHECK(ap::edge_coverage(loop, edges, 0.01) == Approx(1.0 / 8.0));
+  CHECK(ap::edge_coverage(loop, abcm::Points3<double>(3, 0), 0.01) == 0.0);
+  CHECK(ap::edge_coverage(loop, loop, 1e-9) == 1.0);
+  CHECK_THROWS_AS(ap::edge_coverage(abcm::Points3<double>(3, 0), edges, 0.01),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(ap::edge_coverage(loop, edges, 0.0), std::invalid_argument);
+}
