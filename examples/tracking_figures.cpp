@@ -21,6 +21,10 @@ struct Run {
   std::vector<abcm::cli::FrameMetrics> metrics;  // of seed 1
   double error = 0, error_max = 0, s_error = 0, entangled = 0, ms = 0;
   int lost = 0;
+  // over all seeds: the opening-frames whose rim the edges show (edge coverage >= 0.8), their
+  // mean boundary error, and the mean edge coverage (of the truth: the same in every config)
+  int observable = 0;
+  double observable_error = 0, coverage = 0;
 };
 
 Run run_config(const std::string& garment, const std::string& scenario, const std::string& config,
@@ -42,10 +46,15 @@ Run run_config(const std::string& garment, const std::string& scenario, const st
     r.entangled += sum.entangled_fraction / seeds;
     r.ms += sum.ms_per_frame / seeds;
     r.lost += sum.lost_openings;
+    r.observable_error += sum.observable_error_mean * sum.observable_samples;
+    r.observable += sum.observable_samples;
+    for (double c : sum.opening_coverage_mean)
+      r.coverage += c / double(sum.opening_coverage_mean.size()) / seeds;
     if (s == 1) r.metrics = m;
     std::fprintf(stderr, "%s %s %s seed %d: %.2f mm, |Wr|>0.5 %.3f\n", garment.c_str(),
                  scenario.c_str(), config.c_str(), s, sum.error_mean, sum.entangled_fraction);
   }
+  if (r.observable > 0) r.observable_error /= r.observable;
   return r;
 }
 
@@ -100,11 +109,16 @@ int main(int argc, char** argv) {
     panel(dir + "/fig6c.svg", "Fig. 6c (cap, 50 % stretching): without (red) vs with", strn, str);
     std::printf(
         "| configuration (cap, %d seeds x %d frames) | boundary error mean (mm) | max (mm) "
-        "| S error | entangled fraction (abs Wr > 0.5) | lost |\n|---|---|---|---|---|---|\n",
+        "| S error | entangled fraction (abs Wr > 0.5) | lost | error where the rim is seen "
+        "(mm) |\n|---|---|---|---|---|---|---|\n",
         seeds, cap_frames);
     for (const Run* r : {&unc, &con, &noe, &str, &strn})
-      std::printf("| %s | %.2f | %.2f | %.3f | %.3f | %d |\n", r->config.c_str(), r->error,
-                  r->error_max, r->s_error, r->entangled, r->lost);
+      std::printf("| %s | %.2f | %.2f | %.3f | %.3f | %d | %.2f |\n", r->config.c_str(), r->error,
+                  r->error_max, r->s_error, r->entangled, r->lost, r->observable_error);
+    std::printf(
+        "\nEdge coverage of the cap's rim: %.2f on average; %d of %d opening-frames show at "
+        "least 80 %% of it (\"error where the rim is seen\" is the mean over those).\n",
+        con.coverage, con.observable, seeds * cap_frames);
 
     // Fig. 4: pants lifted.
     const Run lift = run_config("pants", "lift", "constrained", seeds, 120);
@@ -130,8 +144,11 @@ int main(int argc, char** argv) {
     abcm::io::line_plot(series, po).save(dir + "/fig4_lift_error.svg");
     std::printf(
         "\n| pants, lift (%d seeds x 120 frames) | boundary error mean (mm) | max (mm) | S "
-        "error | lost |\n|---|---|---|---|---|\n| constrained | %.2f | %.2f | %.3f | %d |\n",
-        seeds, lift.error, lift.error_max, lift.s_error, lift.lost);
+        "error | lost | error where the rim is seen (mm) | such opening-frames |\n"
+        "|---|---|---|---|---|---|---|\n| constrained | %.2f | %.2f | %.3f | %d | %.2f | %d of "
+        "%d |\n",
+        seeds, lift.error, lift.error_max, lift.s_error, lift.lost, lift.observable_error,
+        lift.observable, seeds * 120 * 3);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
