@@ -9,6 +9,7 @@
 #include <abcm/io/json.hpp>
 #include <abcm/perception.hpp>
 #include <abcm/sim.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -163,6 +164,46 @@ constexpr double kObservableCoverage = 0.8;
 /// Radius of the edge coverage in the metrics (m).
 constexpr double kCoverageRadius = 0.01;
 
+/// @brief Recovery of one opening after injected occlusions: the most frames it needed, after
+/// an occlusion ended, to get its boundary error back under `threshold_mm`.
+///
+/// An occlusion that ended and was not followed by an error under the threshold before the
+/// next occlusion began or the run ended counts as kNeverRecovered frames; one still in
+/// progress at the last frame had no chance to recover and is not counted.
+class OcclusionRecovery {
+ public:
+  /// Recovery frames reported for an opening that never got back under the threshold.
+  static constexpr int kNeverRecovered = 999;
+
+  explicit OcclusionRecovery(double threshold_mm = 5.0) : threshold_(threshold_mm) {}
+
+  /// One frame: was the occluder in front of the opening, and its boundary error.
+  void update(int frame, bool occluded, double error_mm) {
+    if (occluded) {
+      in_occlusion_ = true;
+      failed_ = failed_ || pending_;
+      pending_ = false;
+      return;
+    }
+    if (in_occlusion_) {
+      in_occlusion_ = false;
+      pending_ = true;
+      ended_ = frame;
+    }
+    if (pending_ && error_mm < threshold_) {
+      pending_ = false;
+      worst_ = std::max(worst_, frame - ended_);
+    }
+  }
+  /// The most recovery frames so far (kNeverRecovered if an ended occlusion never recovered).
+  int worst() const { return pending_ || failed_ ? kNeverRecovered : worst_; }
+
+ private:
+  double threshold_;
+  bool in_occlusion_ = false, pending_ = false, failed_ = false;
+  int ended_ = 0, worst_ = 0;
+};
+
 /// @brief Occluder schedule of `--occlusion f`: in every block of 10 frames, the first
 /// round(10 f) frames (from frame 10 on) are occluded.
 inline bool occluded_frame(int frame, double fraction) {
@@ -221,8 +262,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   double err_sum = 0, s_err_sum = 0, ms_sum = 0;
   int samples = 0, entangled = 0;
   std::vector<std::uint8_t> mask;
-  std::vector<int> occlusion_end(n_open, -1);  // frame the last injected occlusion ended
-  std::vector<bool> was_occluded(n_open, false), recovered(n_open, true);
+  std::vector<OcclusionRecovery> recovery(n_open);
   std::vector<double> tail_error(n_open, 0.0);
   std::vector<int> tail_count(n_open, 0);
   for (int f = 1; f <= opt.frames; ++f) {
@@ -278,18 +318,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
       sum.error_max = std::max(sum.error_max, om.error_mm);
       entangled += std::abs(om.writhe) > 0.5 ? 1 : 0;
       ++samples;
-      // recovery after an injected occlusion: frames until the error is below 5 mm again
-      if (om.injected) {
-        was_occluded[k] = true;
-        recovered[k] = false;
-      } else if (was_occluded[k]) {
-        was_occluded[k] = false;
-        occlusion_end[k] = f;
-      }
-      if (!recovered[k] && !om.injected && occlusion_end[k] >= 0 && om.error_mm < 5.0) {
-        recovered[k] = true;
-        sum.recovery_frames_max = std::max(sum.recovery_frames_max, f - occlusion_end[k]);
-      }
+      recovery[k].update(f, om.injected, om.error_mm);
       if (f > opt.frames - 10) {
         tail_error[k] += om.error_mm;
         ++tail_count[k];
@@ -301,10 +330,9 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     if (on_frame) on_frame(fm, garment, frame.truth);
   }
   for (std::size_t k = 0; k < n_open; ++k) {
-    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm; one that
-    // never got back under 5 mm after an occlusion counts as 999 recovery frames
+    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm
     if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > 20.0) ++sum.lost_openings;
-    if (!recovered[k]) sum.recovery_frames_max = 999;
+    sum.recovery_frames_max = std::max(sum.recovery_frames_max, recovery[k].worst());
   }
   sum.frames = opt.frames;
   sum.error_mean = samples ? err_sum / samples : 0;

@@ -12,11 +12,12 @@ namespace {
 // Runs `scenario` and returns the mean |S - S_true| of every opening (the summary has the
 // per-opening boundary errors and edge coverages).
 std::vector<double> run(const std::string& scenario, int frames, std::uint64_t seed,
-                        abcm::cli::TrackSummary& summary) {
+                        abcm::cli::TrackSummary& summary, double occlusion = 0.0) {
   abcm::cli::TrackOptions opt;
   opt.scenario = scenario;
   opt.frames = frames;
   opt.seed = seed;
+  opt.occlusion = occlusion;
   std::vector<abcm::cli::FrameMetrics> metrics;
   summary = abcm::cli::run_tracking(opt, metrics);
   std::vector<double> s_error(metrics.front().openings.size(), 0.0);
@@ -74,4 +75,39 @@ TEST_CASE("simulated tracking: lift keeps the legs; the lifted waist is the know
   CHECK(cov[2] > 0.95);
   CHECK(s.observable_samples > 240);
   CHECK(s.observable_error_mean < 5.0);
+}
+
+TEST_CASE("occlusion recovery counts frames after each occlusion ends", "[perception][metrics]") {
+  abcm::cli::OcclusionRecovery r;
+  CHECK(r.worst() == 0);
+  r.update(1, false, 9.0);  // bad before any occlusion: not a recovery matter
+  CHECK(r.worst() == 0);
+  r.update(2, true, 9.0);
+  r.update(3, false, 7.0);  // the occlusion ended at frame 3
+  CHECK(r.worst() == abcm::cli::OcclusionRecovery::kNeverRecovered);
+  r.update(4, false, 6.0);
+  r.update(5, false, 4.0);  // back under 5 mm two frames after the end
+  CHECK(r.worst() == 2);
+  r.update(6, true, 4.0);
+  r.update(7, false, 3.0);  // recovered at once
+  CHECK(r.worst() == 2);
+  r.update(8, true, 30.0);  // an occlusion still in progress at the end does not count
+  CHECK(r.worst() == 2);
+  r.update(9, false, 30.0);  // ...but one that ended and stays bad does
+  CHECK(r.worst() == abcm::cli::OcclusionRecovery::kNeverRecovered);
+  abcm::cli::OcclusionRecovery q;
+  q.update(1, true, 1.0);
+  q.update(2, false, 8.0);  // not back under 5 mm before the next occlusion: never recovered
+  q.update(3, true, 1.0);
+  q.update(4, false, 1.0);
+  CHECK(q.worst() == abcm::cli::OcclusionRecovery::kNeverRecovered);
+}
+
+TEST_CASE("simulated tracking: pants lying still recover from 30 % occluded frames",
+          "[perception][simulated]") {
+  abcm::cli::TrackSummary s;
+  run("flat", 60, 1, s, 0.3);  // frame 60 is occluded: an occlusion in progress at the end
+  INFO("mean " << s.error_mean << " mm, recovery " << s.recovery_frames_max << " frames");
+  CHECK(s.error_mean < 6.0);
+  CHECK(s.recovery_frames_max <= 5);
 }
