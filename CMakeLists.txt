@@ -11,6 +11,7 @@ endif()
 option(ABCM_BUILD_TESTS "Build the abcm unit and integration tests" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BUILD_BENCHMARKS "Build the abcm Google Benchmark micro-benchmarks" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BUILD_EXAMPLES "Build the abcm examples and the abcm command-line tool" ${ABCM_IS_TOP_LEVEL})
+option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. libpcl-dev)" OFF)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
 
 if(ABCM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -11,3 +11,15 @@ foreach(_src IN LISTS _benches)
     ABCM_TEST_DATA_DIR="${ABCM_DEFAULT_DATA_DIR}" ABCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   abcm_set_warnings(bench_${_name})
 endforeach()
+
+# PCL's organized normals and edges on the frame of BM_EdgesFullFrame (issue 6). Off by
+# default: PCL is a large optional dependency that abcm does not otherwise use. Found with
+# pkg-config: PCL's CMake package also loads VTK, whose Debian package needs MPI's CMake
+# targets that a plain libpcl-dev install lacks.
+if(ABCM_BENCH_PCL)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ABCM_PCL REQUIRED IMPORTED_TARGET pcl_features pcl_common)
+  add_executable(bench_perception_pcl pcl/perception_pcl.cpp)
+  target_link_libraries(bench_perception_pcl PRIVATE abcm::perception PkgConfig::ABCM_PCL
+                                                     benchmark::benchmark_main)
+endif()
