@@ -6,31 +6,13 @@
 #include <abcm/perception.hpp>
 
 #include "../examples/cli/track_session.hpp"
-#include "../tests/perception/synthetic.hpp"
+#include "edges_full_frame.hpp"
 
 namespace ap = abcm::perception;
 
 namespace {
 
-const Eigen::Matrix<float, 3, Eigen::Dynamic>& ring_frame() {
-  static const auto xyz = abcm_test::render(
-      {{{0.0, 0.0, 1.1}, Eigen::Vector3d::UnitZ(), 0.08, 0.15}}, 1.2, 640, 480, 0.0015, 3);
-  return xyz;
-}
-
-void BM_EdgesFullFrame(benchmark::State& state) {
-  const auto cloud = ap::OrganizedCloud<float>::from_packed(ring_frame(), 640, 480);
-  ap::EdgeDetectorSettings<float> settings;
-  settings.threads = int(state.range(0));
-  ap::EdgeDetector<float> det(settings);
-  const ap::PinholeIntrinsics<float> k;
-  for (auto _ : state) {
-    det.detect(cloud, k);
-    benchmark::DoNotOptimize(det.edge_count());
-  }
-  state.SetItemsProcessed(state.iterations() * 640 * 480);
-  state.counters["edges"] = double(det.edge_count());
-}
+using abcm_bench::BM_EdgesFullFrame;
 BENCHMARK(BM_EdgesFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A pants frame of the simulated lift (frame 20, Kinect noise) and the model from its truth.

@@ -10,28 +10,20 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include <abcm/perception.hpp>
-
-#include "../../tests/perception/synthetic.hpp"
-
-namespace ap = abcm::perception;
+#include "../edges_full_frame.hpp"
 
 namespace {
 
-constexpr int kWidth = 640, kHeight = 480;
-
-// The same frame as BM_EdgesFullFrame (benchmarks/perception.cpp).
-const Eigen::Matrix<float, 3, Eigen::Dynamic>& ring_frame() {
-  static const auto xyz = abcm_test::render(
-      {{{0.0, 0.0, 1.1}, Eigen::Vector3d::UnitZ(), 0.08, 0.15}}, 1.2, kWidth, kHeight, 0.0015, 3);
-  return xyz;
-}
+using abcm_bench::kFrameHeight;
+using abcm_bench::kFrameWidth;
+using abcm_bench::ring_frame;
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_frame() {
   static pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = [] {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>(kWidth, kHeight));
+    pcl::PointCloud<pcl::PointXYZ>::Ptr c(
+        new pcl::PointCloud<pcl::PointXYZ>(kFrameWidth, kFrameHeight));
     const auto& xyz = ring_frame();
-    for (int i = 0; i < kWidth * kHeight; ++i)
+    for (int i = 0; i < kFrameWidth * kFrameHeight; ++i)
       c->points[std::size_t(i)] = pcl::PointXYZ(xyz(0, i), xyz(1, i), xyz(2, i));
     c->is_dense = false;
     return c;
@@ -98,7 +90,8 @@ void BM_PclOrganizedEdgeFromNormals(benchmark::State& state) {
 }
 BENCHMARK(BM_PclOrganizedEdgeFromNormals)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// PCL's whole pipeline (normals, then edges) against abcm's EdgeDetector (1 thread, as PCL).
+// PCL's whole pipeline (normals, then edges), to compare with BM_EdgesFullFrame/1 (one
+// thread, as PCL).
 void BM_PclNormalsAndEdges(benchmark::State& state) {
   const auto cloud = pcl_frame();
   pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
@@ -112,18 +105,8 @@ void BM_PclNormalsAndEdges(benchmark::State& state) {
 }
 BENCHMARK(BM_PclNormalsAndEdges)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_AbcmEdgesSameFrame(benchmark::State& state) {
-  const auto cloud = ap::OrganizedCloud<float>::from_packed(ring_frame(), kWidth, kHeight);
-  ap::EdgeDetectorSettings<float> settings;
-  settings.threads = int(state.range(0));
-  ap::EdgeDetector<float> det(settings);
-  const ap::PinholeIntrinsics<float> k;
-  for (auto _ : state) {
-    det.detect(cloud, k);
-    benchmark::DoNotOptimize(det.edge_count());
-  }
-  state.counters["edges"] = double(det.edge_count());
-}
-BENCHMARK(BM_AbcmEdgesSameFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// abcm's edges of the same frame (1 and 2 threads), as in bench_perception.
+using abcm_bench::BM_EdgesFullFrame;
+BENCHMARK(BM_EdgesFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

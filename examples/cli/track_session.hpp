@@ -287,8 +287,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     observer.detect(cloud, settings.intrinsics);
     observed.resize(3, Index(observer.edge_count()));
     for (std::size_t e = 0; e < observer.edge_count(); ++e)
-      observed.col(Index(e)) = settings.camera_rotation * observer.point(observer.edges()[e]) +
-                               settings.camera_translation;
+      observed.col(Index(e)) = scenario.camera().to_table(observer.point(observer.edges()[e]));
     FrameMetrics fm;
     fm.frame = f;
     fm.ms = d.ms_total;

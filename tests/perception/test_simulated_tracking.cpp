@@ -29,26 +29,28 @@ std::vector<double> run(const std::string& scenario, int frames, std::uint64_t s
   return s_error;
 }
 
+// A scene every opening of which is tracked: mean error and S error under the bounds, none lost.
+void check_tracked(const std::string& scenario, int frames, double max_error_mm,
+                   double max_s_error) {
+  abcm::cli::TrackSummary s;
+  run(scenario, frames, 1, s);
+  INFO(scenario << ": mean " << s.error_mean << " mm, max " << s.error_max << " mm, S error "
+                << s.s_error_mean);
+  CHECK(s.error_mean < max_error_mm);
+  CHECK(s.s_error_mean < max_s_error);
+  CHECK(s.lost_openings == 0);
+}
+
 }  // namespace
 
 TEST_CASE("simulated tracking: pants lying still stay on their openings, flat",
           "[perception][simulated]") {
-  abcm::cli::TrackSummary s;
-  run("flat", 30, 1, s);
-  INFO("mean " << s.error_mean << " mm, S error " << s.s_error_mean);
-  CHECK(s.error_mean < 6.0);
-  CHECK(s.s_error_mean < 0.06);
-  CHECK(s.lost_openings == 0);
+  check_tracked("flat", 30, 6.0, 0.06);
 }
 
 TEST_CASE("simulated tracking: the dressing lift opens the waist and the model follows",
           "[perception][simulated]") {
-  abcm::cli::TrackSummary s;
-  run("dress", 90, 1, s);
-  INFO("mean " << s.error_mean << " mm, max " << s.error_max << " mm, S error " << s.s_error_mean);
-  CHECK(s.error_mean < 8.0);
-  CHECK(s.s_error_mean < 0.08);
-  CHECK(s.lost_openings == 0);
+  check_tracked("dress", 90, 8.0, 0.08);
 }
 
 TEST_CASE("simulated tracking: lift keeps the legs; the lifted waist is the known miss",

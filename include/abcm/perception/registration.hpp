@@ -108,18 +108,31 @@ void for_each_closest(const Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE
   }
 }
 
-/// \f$ \sqrt{\frac{1}{M}\sum_k \min(d_k^2, \tau^2)} \f$: the truncated RMS distance of the M
-/// finite points of `edges` to the closed polyline `P` (`max_d2` = \f$ \tau^2 \f$).
+/// Accumulates \f$ \sqrt{\frac{1}{M}\sum_k \min(d_k^2, \tau^2)} \f$ over M squared
+/// distances \f$ d_k^2 \f$ (`max_d2` = \f$ \tau^2 \f$), in double.
+template <class Scalar>
+struct TruncatedRms {
+  Scalar max_d2;     ///< \f$ \tau^2 \f$
+  double sum = 0.0;  ///< sum of the truncated squared distances
+  Index count = 0;   ///< M
+  /// Adds one squared distance.
+  void add(Scalar d2) {
+    sum += double(std::min(d2, max_d2));
+    ++count;
+  }
+  /// The truncated RMS (0 for M = 0).
+  Scalar value() const { return Scalar(count > 0 ? std::sqrt(sum / double(count)) : 0.0); }
+};
+
+/// The truncated RMS distance (TruncatedRms) of the finite points of `edges` to the closed
+/// polyline `P`.
 template <class DP, class DE, class Scalar>
 Scalar truncated_rms(const Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& edges,
                      Scalar max_d2) {
-  double sq = 0.0;
-  Index m = 0;
-  for_each_closest(P, edges, [&](const Vec3<Scalar>&, const Vec3<Scalar>&, Scalar d2) {
-    sq += double(std::min(d2, max_d2));
-    ++m;
-  });
-  return Scalar(m > 0 ? std::sqrt(sq / double(m)) : 0.0);
+  TruncatedRms<Scalar> rms{max_d2};
+  for_each_closest(P, edges,
+                   [&](const Vec3<Scalar>&, const Vec3<Scalar>&, Scalar d2) { rms.add(d2); });
+  return rms.value();
 }
 
 /// Index of the model point nearest to `e` (its Voronoi region) and the squared distance.
@@ -160,7 +173,8 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
   const int rounds = std::max(1, settings.iterations);
   const bool anneal =
       settings.max_distance > Scalar(0) && settings.final_max_distance > Scalar(0) && rounds > 1;
-  result.rms_before = detail::truncated_rms(model, edges, max_d2);
+  // the residual before is gathered in the first round's pass over the edges
+  detail::TruncatedRms<Scalar> before{max_d2};
   for (int it = 0; it < rounds; ++it) {
     Scalar round_d2 = max_d2;
     if (anneal) {
@@ -176,6 +190,7 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
     Index m = 0;
     detail::for_each_closest(
         model, edges, [&](const Vec3<Scalar>& e, const Vec3<Scalar>& c, Scalar d2) {
+          if (it == 0) before.add(d2);
           if (!(d2 <= round_d2)) return;
           const Eigen::Vector3d ed = e.template cast<double>(), cd = c.template cast<double>();
           se += ed;
@@ -184,6 +199,7 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
           see += ed.squaredNorm();
           ++m;
         });
+    if (it == 0) result.rms_before = before.value();
     result.correspondences = m;
     if (m < std::max(3, settings.min_correspondences)) break;
     const Eigen::Vector3d me = se / double(m), mc = sc / double(m);
