@@ -15,15 +15,27 @@ namespace {
 using abcm_bench::BM_EdgesFullFrame;
 BENCHMARK(BM_EdgesFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// A pants frame of the simulated lift (frame 20, Kinect noise) and the model from its truth.
+// Scenario options of the benchmarks' pants: the overhead Kinect and, as view 1, the oblique one.
+abcm::sim::ScenarioOptions<double> two_views() {
+  abcm::sim::ScenarioOptions<double> o;
+  o.extra_cameras.push_back(abcm::sim::Camera<double>::kinect_oblique());
+  return o;
+}
+
+// A pants frame of the simulated lift (frame 20, Kinect noise, hand rendered) and the model
+// from its truth; `second` is the same frame from the oblique camera, `mask` the hand pixels.
 struct PantsFrame {
-  abcm::sim::Scenario<double> scenario{"pants", "lift", 1};
-  abcm::sim::Frame<double> frame;
+  abcm::sim::Scenario<double> scenario{"pants", "lift", 1, two_views()};
+  abcm::sim::Frame<double> frame, second;
+  std::vector<std::uint8_t> mask, second_mask;
   std::unique_ptr<abcm::Garment<double>> garment;
   PantsFrame() {
     frame = scenario.render();
     for (int f = 0; f < 20; ++f)
       frame = scenario.step();
+    scenario.render(second, 1);
+    abcm::cli::hand_mask(frame, mask);
+    abcm::cli::hand_mask(second, second_mask);
     garment = std::make_unique<abcm::Garment<double>>(abcm::cli::garment_from_truth(
         frame.truth, abcm::cli::garment_parameters("constrained"), 32));
   }
@@ -85,19 +97,33 @@ void BM_ReverseIcp(benchmark::State& state) {
 }
 BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
 
+// One tracker frame. Arg 0: the tracker of the paper as before (one camera, no mask, no
+// grasp, hidden points pulled like the others); 1: every part on (hand mask and its edges
+// skipped, visibility rule, the known grasp held); 2: the same with the second camera fused.
 void BM_TrackerFrame(benchmark::State& state) {
   auto& p = pants();
-  const auto cloud = ap::OrganizedCloud<double>::from_packed(p.frame.cloud.xyz, p.frame.cloud.width,
-                                                             p.frame.cloud.height);
-  ap::Tracker<double> tracker(abcm::cli::tracker_settings(p.scenario.camera()));
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud cloud =
+      Cloud::from_packed(p.frame.cloud.xyz, p.frame.cloud.width, p.frame.cloud.height);
+  const Cloud second =
+      Cloud::from_packed(p.second.cloud.xyz, p.second.cloud.width, p.second.cloud.height);
+  const int mode = int(state.range(0));
+  auto settings = abcm::cli::tracker_settings(p.scenario.camera());
+  if (mode == 0) settings.hidden_points_ignore_edges = false;
+  if (mode == 2) settings.more_cameras.push_back(abcm::cli::tracker_camera(p.scenario.camera(1)));
+  ap::Tracker<double> tracker(settings);
   abcm::Garment<double> g = *p.garment;
+  if (mode > 0) abcm::cli::follow_known_grasp(g, p.frame.truth);
   const abcm::Points3<double> start = g.store().positions();
-  tracker.track(g, cloud);  // warm-up
+  const ap::CameraFrame<Cloud> frames[2] = {{&cloud, mode > 0 ? p.mask.data() : nullptr},
+                                            {&second, p.second_mask.data()}};
+  const std::size_t views = mode == 2 ? 2 : 1;
+  tracker.track(g, frames, views);  // warm-up
   double edges = 0, solve = 0, registration = 0;
   for (auto _ : state) {
     g.store().positions() = start;
     tracker.reset();
-    const auto& d = tracker.track(g, cloud);
+    const auto& d = tracker.track(g, frames, views);
     edges += d.ms_edges;
     registration += d.ms_registration;
     solve += d.ms_solve;
@@ -109,6 +135,9 @@ void BM_TrackerFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackerFrame)
     ->Name("BM_TrackerFrame/pants")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

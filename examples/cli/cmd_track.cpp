@@ -20,12 +20,18 @@ namespace {
 const char* kUsage =
     "usage: abcm track --garment CATEGORY --scenario NAME [--seed S] [--frames N]\n"
     "                  [--occlusion FRACTION] [--config CONFIG] [--points N] [--no-noise]\n"
-    "                  [--camera overhead|oblique] [--out metrics.json]\n"
+    "                  [--camera overhead|oblique | --cameras overhead,oblique]\n"
+    "                  [--grasp known|unknown] [--no-hand]\n"
+    "                  [--out metrics.json]\n"
     "       abcm track --clouds DIR --model model.json [--out result.json]\n"
     "CONFIG: constrained (default), unconstrained, no-entanglement, stretch,\n"
     "        stretch-no-entanglement. --occlusion f: in every 10 frames the first 10 f put an\n"
     "        occluder in front of the entry opening. --camera: the simulated Kinect, nearly\n"
     "        overhead (default) or 44 degrees from vertical like the real recordings.\n"
+    "        --cameras: several simulated Kinects at once, their edges fused by the tracker.\n"
+    "        --grasp known: the tracker is given the hand's pose (a robot's forward\n"
+    "        kinematics) and holds the model at the grasp; unknown (default): a human hand.\n"
+    "        --no-hand: do not render the hand and arm (rendered by default).\n"
     "        model.json: {\"category\", \"entry\",\n"
     "        \"center\": [x,y,z], \"openings\": [{\"name\", \"points\": [[x..],[y..],[z..]]}],\n"
     "        \"branches\": [[[x..],[y..],[z..]], ...], optional \"intrinsics\": {fx,fy,cx,cy}},\n"
@@ -105,7 +111,9 @@ int run_track(const std::vector<std::string>& args) {
   parser.value("--seed", opt.seed).value("--frames", opt.frames);
   parser.value("--occlusion", opt.occlusion).value("--config", opt.config);
   parser.value("--points", opt.points).flag("--no-noise", opt.noise, false);
-  parser.value("--camera", opt.camera);
+  std::string cameras;
+  parser.value("--camera", opt.camera).value("--cameras", cameras).value("--grasp", opt.grasp);
+  parser.flag("--no-hand", opt.show_hand, false);
   parser.value("--out", out).value("--clouds", clouds).value("--model", model);
   if (!parser.parse(args)) return 0;
   try {
@@ -113,6 +121,12 @@ int run_track(const std::vector<std::string>& args) {
       if (clouds.empty() || model.empty())
         throw std::invalid_argument("--clouds and --model go together");
       return track_clouds(clouds, model, out);
+    }
+    if (!cameras.empty()) {
+      if (parser.given("--camera")) throw std::invalid_argument("--camera or --cameras, not both");
+      auto names = abcm::cli::camera_list(cameras);
+      opt.camera = names.front();
+      opt.more_cameras.assign(names.begin() + 1, names.end());
     }
     if (!parser.given("--garment") || !parser.given("--scenario"))
       throw std::invalid_argument("--garment and --scenario are required");

@@ -38,9 +38,13 @@ struct TrackOptions {
   std::string config = "constrained";  ///< model configuration (see garment_parameters())
   int points = 32;                     ///< points per opening
   bool noise = true;                   ///< Kinect sensor noise
-  /// Render the manipulating hand and arm. Off by default: occlusion is then controlled by
-  /// `occlusion` alone (the simulated hand hides most of a lifted waist).
-  bool show_hand = false;
+  /// Render the manipulating hand and arm (a real camera sees the hand; `--no-hand` for runs
+  /// where occlusion is controlled by `occlusion` alone).
+  bool show_hand = true;
+  /// What the tracker knows of the grasp: "unknown" (a human hand: nothing) or "known" (the
+  /// hand's pose each frame, as a robot's forward kinematics gives it: the model points at the
+  /// grasp are held by a grasp constraint, Garment::grasp_near()).
+  std::string grasp = "unknown";
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
   bool use_mask = true;
@@ -48,6 +52,9 @@ struct TrackOptions {
   /// The simulated sensor: "oblique" (sim::Camera::kinect_oblique(), the view of the real
   /// Kinect recordings) or "overhead" (sim::Camera::kinect_above_table()).
   std::string camera = "overhead";
+  /// More simulated sensors watching the same scene ("overhead", "oblique"), fused by the
+  /// tracker (`--cameras overhead,oblique`: `camera` is the first, these the rest).
+  std::vector<std::string> more_cameras;
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
   /// Optional change of the garment model's parameters before the run.
@@ -109,17 +116,51 @@ inline Garment<double> garment_from_truth(const sim::FrameTruth<double>& truth,
   return Garment<double>(g, p);
 }
 
+/// A tracker camera for the simulated camera (pose, intrinsics, table plane in its frame).
+inline perception::TrackerCamera<double> tracker_camera(const sim::Camera<double>& cam) {
+  perception::TrackerCamera<double> c;
+  c.intrinsics = {cam.intrinsics.fx, cam.intrinsics.fy, cam.intrinsics.cx, cam.intrinsics.cy};
+  c.rotation = cam.rotation;
+  c.translation = cam.translation;
+  c.edges.use_table = true;
+  c.edges.table.normal = cam.rotation.transpose() * Vec3<double>::UnitZ();
+  c.edges.table.point = cam.to_camera(Vec3<double>::Zero());
+  c.edges.threads = 2;
+  return c;
+}
+
 /// Tracker settings for the simulated camera (camera pose, intrinsics, table plane).
 inline perception::TrackerSettings<double> tracker_settings(const sim::Camera<double>& cam) {
+  const perception::TrackerCamera<double> c = tracker_camera(cam);
   perception::TrackerSettings<double> s;
-  s.intrinsics = {cam.intrinsics.fx, cam.intrinsics.fy, cam.intrinsics.cx, cam.intrinsics.cy};
-  s.camera_rotation = cam.rotation;
-  s.camera_translation = cam.translation;
-  s.edges.use_table = true;
-  s.edges.table.normal = cam.rotation.transpose() * Vec3<double>::UnitZ();
-  s.edges.table.point = cam.to_camera(Vec3<double>::Zero());
-  s.edges.threads = 2;
+  s.intrinsics = c.intrinsics;
+  s.camera_rotation = c.rotation;
+  s.camera_translation = c.translation;
+  s.edges = c.edges;
   return s;
+}
+
+/// @brief `--cameras a,b,...`: the camera names of a comma-separated list (at least one).
+/// @throws std::invalid_argument for an empty list or an unknown name.
+inline std::vector<std::string> camera_list(const std::string& list) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    names.push_back(list.substr(start, end - start));
+    camera_from_name(names.back());  // validates
+    start = end + 1;
+  }
+  return names;
+}
+
+/// The foreign-object mask of a simulated frame: its hand and arm pixels (what a robot
+/// knows from its own kinematics, or a skin-colour segmentation).
+inline void hand_mask(const sim::Frame<double>& frame, std::vector<std::uint8_t>& mask) {
+  mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
+  if (frame.label.data.size() == mask.size())
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      mask[i] = frame.label.data[i] == sim::kLabelHand ? 1 : 0;
 }
 
 /// Metrics of one opening in one frame.
@@ -229,6 +270,21 @@ inline void inject_occluder(io::PointCloud<double>& cloud, std::vector<std::uint
     }
 }
 
+/// GraspSettings::carry_length of `--grasp known` (m): about half a child's waist.
+constexpr double kGraspCarryLength = 0.08;
+
+/// @brief `--grasp known`: the model's grasp follows the simulated hand (the pose a robot
+/// knows of its own gripper). Grasp 0 is made at the hand's grasp point when the hand takes
+/// hold, moved with the hand every frame, and released when the hand lets go.
+inline void follow_known_grasp(Garment<double>& garment, const sim::FrameTruth<double>& truth) {
+  const RigidMotion<double> pose{truth.hand_rotation, truth.hand};
+  GraspSettings<double> settings;
+  settings.carry_length = kGraspCarryLength;
+  if (truth.grasped && !garment.holds(0)) garment.grasp_near(0, truth.hand, pose, settings);
+  if (!truth.grasped && garment.holds(0)) garment.release(0);
+  if (garment.holds(0)) garment.set_grasp_pose(0, pose);
+}
+
 /// Called after each frame with the frame's metrics, the garment and the truth.
 using FrameCallback = std::function<void(const FrameMetrics&, const Garment<double>&,
                                          const sim::FrameTruth<double>&)>;
@@ -241,13 +297,20 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   so.show_hand = opt.show_hand;
   so.slip = opt.slip;
   so.camera = camera_from_name(opt.camera);
+  for (const auto& name : opt.more_cameras)
+    so.extra_cameras.push_back(camera_from_name(name));
   sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, so);
   auto frame = scenario.render();
   GarmentParameters<double> params = garment_parameters(opt.config);
   if (opt.tune_garment) opt.tune_garment(params);
   auto garment = garment_from_truth(frame.truth, params, opt.points);
   auto settings = tracker_settings(scenario.camera());
+  for (std::size_t v = 1; v < scenario.view_count(); ++v)
+    settings.more_cameras.push_back(tracker_camera(scenario.camera(v)));
   if (opt.tune) opt.tune(settings);
+  // views 1, 2, ...: their frames, clouds and masks
+  std::vector<sim::Frame<double>> more_frames(scenario.view_count() - 1);
+  std::vector<std::vector<std::uint8_t>> more_masks(more_frames.size());
   perception::Tracker<double> tracker(settings);
   // a full-frame detector with the tracker's settings measures how much of each true loop
   // the edges show, wherever the model is
@@ -265,8 +328,12 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   std::vector<OcclusionRecovery> recovery(n_open);
   std::vector<double> tail_error(n_open, 0.0);
   std::vector<int> tail_count(n_open, 0);
+  if (opt.grasp != "known" && opt.grasp != "unknown")
+    throw std::invalid_argument("unknown --grasp '" + opt.grasp + "' (known, unknown)");
+  const bool grasp_known = opt.grasp == "known";
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
+    if (grasp_known) follow_known_grasp(garment, frame.truth);
     const bool occl = occluded_frame(f, opt.occlusion);
     // the occluder covers the entry opening (the one the robot's arm would cross)
     std::size_t target = 0;
@@ -274,16 +341,26 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
       if (frame.truth.openings[k].entry) target = k;
     // what the robot knows of other objects: its own arm (the simulator's hand labels) and
     // the injected occluder
-    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
-    if (frame.label.data.size() == mask.size())
-      for (std::size_t i = 0; i < mask.size(); ++i)
-        mask[i] = frame.label.data[i] == sim::kLabelHand ? 1 : 0;
-    if (occl)
+    hand_mask(frame, mask);
+    if (occl)  // in front of camera 0 only
       inject_occluder(frame.cloud, mask, frame.truth.openings[target].loop_image,
                       frame.truth.openings[target].loop_camera, scenario.camera());
-    const auto cloud = perception::OrganizedCloud<double>::from_packed(
-        frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
-    const auto& d = tracker.track(garment, cloud, opt.use_mask ? mask.data() : nullptr);
+    using Cloud = perception::OrganizedCloud<double>;
+    std::vector<Cloud> clouds{
+        Cloud::from_packed(frame.cloud.xyz, frame.cloud.width, frame.cloud.height)};
+    for (std::size_t v = 0; v < more_frames.size(); ++v) {
+      scenario.render(more_frames[v], v + 1);
+      hand_mask(more_frames[v], more_masks[v]);
+      clouds.push_back(Cloud::from_packed(more_frames[v].cloud.xyz, more_frames[v].cloud.width,
+                                          more_frames[v].cloud.height));
+    }
+    std::vector<perception::CameraFrame<Cloud>> views;
+    for (std::size_t v = 0; v < clouds.size(); ++v)
+      views.push_back({&clouds[v], !opt.use_mask ? nullptr
+                                   : v == 0      ? mask.data()
+                                                 : more_masks[v - 1].data()});
+    const auto& cloud = clouds[0];
+    const auto& d = tracker.track(garment, views.data(), views.size());
     observer.detect(cloud, settings.intrinsics);
     observed.resize(3, Index(observer.edge_count()));
     for (std::size_t e = 0; e < observer.edge_count(); ++e)
@@ -390,6 +467,9 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                            {"seed", double(opt.seed)},
                            {"config", opt.config},
                            {"camera", opt.camera},
+                           {"cameras", double(1 + opt.more_cameras.size())},
+                           {"grasp", opt.grasp},
+                           {"hand", opt.show_hand},
                            {"occlusion", opt.occlusion},
                            {"frames", frames},
                            {"summary", summary}});

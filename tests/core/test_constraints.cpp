@@ -332,3 +332,67 @@ TEMPLATE_TEST_CASE("planarity constraint C4 (Eq. 15-20)", "[constraints][planari
     t::check_finite_on(C{0, 4, S(1e-6), {}}, bowtie);
   }
 }
+
+TEMPLATE_TEST_CASE("grasp constraint: a particle held at a point of a moving gripper frame",
+                   "[constraints][grasp]", float, double) {
+  using S = TestType;
+  using C = abcm::GraspConstraint<S>;
+  using M3 = Eigen::Matrix<S, 3, 3>;
+  using V3 = abcm::Vec3<S>;
+  Points3<S> x = t::perturbed(t::circle<S>(8), 0.01, 3u);
+  const M3 R0 = t::random_rotation<S>(5u);
+  const V3 t0(S(0.1), S(-0.2), S(0.3));
+  const C rigid = C::hold(2, x.col(2), R0, t0);
+  const C slack = C::hold(2, x.col(2), R0, t0, S(0.01));
+
+  SECTION("held where it was grasped: satisfied, zero gradient") {
+    CHECK(std::abs(double(rigid.value(x))) < 1e-6);
+    t::check_satisfied_untouched(rigid, x);
+    CHECK(t::analytic_gradient(rigid, x).isZero());
+  }
+  SECTION("the target moves with the gripper pose") {
+    const M3 R1 = t::random_rotation<S>(9u);
+    const V3 t1(S(-0.05), S(0.02), S(0.4));
+    C c = rigid;
+    c.set_pose(R1, t1);
+    const V3 expected = R1 * (R0.transpose() * (V3(x.col(2)) - t0)) + t1;
+    CHECK((c.target - expected).norm() < S(1e-5));
+    CHECK(double(c.value(x)) == Approx(double((V3(x.col(2)) - expected).norm())).epsilon(1e-4));
+    t::check_gradient_fd(c, x, Tol<S>::h, Tol<S>::fd);
+    t::check_projection_reduces_violation(c, x);
+    t::check_finite_on(c, x);
+    // one rigid projection of a free particle puts it on the target
+    abcm::VecX<S> w = abcm::VecX<S>::Ones(x.cols());
+    Points3<S> y = x;
+    abcm::project_pbd(c, y, w, t::analytic_gradient(c, y), c.value(y));
+    CHECK((V3(y.col(2)) - expected).norm() < S(1e-5));
+    // a pinned particle (inverse mass 0) is never moved
+    t::check_pinned_never_move(c, x, 2);
+  }
+  SECTION("slack: free inside the ball, pulled to its surface outside") {
+    x.col(2) += V3(S(0.005), S(0), S(0));
+    CHECK(slack.value(x) == S(0));
+    CHECK(t::analytic_gradient(slack, x).isZero());
+    x.col(2) += V3(S(0.015), S(0), S(0));
+    CHECK(double(slack.value(x)) == Approx(0.01).margin(1e-5));
+    t::check_gradient_fd(slack, x, Tol<S>::h, Tol<S>::fd);
+  }
+  SECTION("never NaN on its target or on non-finite input") {
+    Points3<S> y = x;
+    y.col(2) = rigid.target;
+    S v;
+    const auto g = t::analytic_gradient(rigid, y, &v);
+    CHECK(v == S(0));
+    CHECK(g.allFinite());
+  }
+  SECTION("autodiff gradient") {
+    C c = rigid;
+    c.set_pose(t::random_rotation<S>(11u), V3(S(0.2), S(0.1), S(0)));
+    abcm::GraspConstraint<t::AutoDiff> ad;
+    ad.particle_index = c.particle_index;
+    ad.local = c.local.template cast<double>().template cast<t::AutoDiff>();
+    ad.target = c.target.template cast<double>().template cast<t::AutoDiff>();
+    ad.slack = double(c.slack);
+    check_autodiff(c, ad, x, Tol<S>::ad);
+  }
+}

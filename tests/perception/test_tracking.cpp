@@ -10,6 +10,8 @@
 #include "synthetic.hpp"
 
 namespace ap = abcm::perception;
+using abcm_test::circle;
+using abcm_test::rim_garment;
 
 #if defined(__GNUC__) && !defined(__clang__)
 // operator delete below frees what operator new below mallocs; GCC cannot see the pairing
@@ -61,15 +63,6 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept {
 
 namespace {
 
-abcm::Points3<double> circle(int n, double r, const Eigen::Vector3d& c) {
-  abcm::Points3<double> P(3, n);
-  for (int i = 0; i < n; ++i) {
-    const double t = 2 * EIGEN_PI * i / n;
-    P.col(i) = c + Eigen::Vector3d(r * std::cos(t), r * std::sin(t), 0.0);
-  }
-  return P;
-}
-
 abcm::Points3<double> ellipse(int n, double a, double b) {
   abcm::Points3<double> P(3, n);
   for (int i = 0; i < n; ++i) {
@@ -77,19 +70,6 @@ abcm::Points3<double> ellipse(int n, double a, double b) {
     P.col(i) << a * std::cos(t), b * std::sin(t), 0.02 * std::sin(3 * t);
   }
   return P;
-}
-
-// A one-opening garment (a cap rim) of radius r centred at c, in the camera frame.
-abcm::Garment<double> rim_garment(double r, const Eigen::Vector3d& c) {
-  abcm::GarmentGeometry<double> g;
-  g.category = abcm::GarmentCategory::Cap;
-  g.openings.push_back({"rim", circle(32, r, c)});
-  g.entry = 0;
-  g.center = c + Eigen::Vector3d(0, 0, 0.1);  // the crown, behind the rim seen from the camera
-  abcm::Points3<double> branch(3, 1);
-  branch.col(0) = c;
-  g.branches.push_back(branch);
-  return abcm::Garment<double>(g);
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file tracker.hpp
-/// @brief The per-frame tracking loop of Sec. VII for a whole Garment: edges in the region of
-/// interest of every opening, reverse ICP, the Voronoi step, on-off occlusion, and one
-/// constraint solve for the openings and the skeleton.
+/// @brief The per-frame tracking loop of Sec. VII for a whole Garment, from one or more
+/// cameras: edges in the region of interest of every opening, reverse ICP, the Voronoi step,
+/// on-off occlusion, visibility of every model point, and one constraint solve for the
+/// openings, the skeleton and the grasps.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -18,7 +21,28 @@
 
 namespace abcm::perception {
 
-/// @brief Settings of a Tracker. Lengths in metres.
+/// @brief A calibrated camera of a Tracker beyond the first (TrackerSettings::more_cameras).
+template <class Scalar>
+struct TrackerCamera {
+  PinholeIntrinsics<Scalar> intrinsics;  ///< the camera
+  /// Camera pose in the model frame: \f$ p_{model} = R\, p_{camera} + t \f$.
+  Eigen::Matrix<Scalar, 3, 3> rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
+  Vec3<Scalar> translation = Vec3<Scalar>::Zero();  ///< t of the camera pose
+  EdgeDetectorSettings<Scalar> edges;  ///< edge detector (table plane in this camera's frame)
+};
+
+/// @brief Where a model point is relative to what a camera sees along its view ray
+/// (Tracker::visibility(); the rule per case is in docs/tracking.md).
+enum class PointVisibility : std::uint8_t {
+  Unknown = 0,  ///< outside the image, behind the camera, or no depth at its pixel
+  Visible = 1,  ///< on the observed surface (within `visibility_margin`)
+  Hidden = 2,   ///< behind the observed surface: something nearer hides it
+  Free = 3      ///< in front of the observed surface: the camera sees through it
+};
+
+/// @brief Settings of a Tracker. Lengths in metres. The camera fields (`intrinsics`,
+/// `camera_rotation`, `camera_translation`, `edges`) are those of camera 0; more cameras
+/// watching the same scene go in `more_cameras`.
 template <class Scalar>
 struct TrackerSettings {
   PinholeIntrinsics<Scalar> intrinsics;  ///< the camera
@@ -26,6 +50,18 @@ struct TrackerSettings {
   Eigen::Matrix<Scalar, 3, 3> camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Vec3<Scalar> camera_translation = Vec3<Scalar>::Zero();  ///< t of the camera pose
   EdgeDetectorSettings<Scalar> edges;  ///< edge detector (table plane in the camera frame)
+  /// Cameras 1, 2, ...: track() with several frames fuses the edge evidence of all of them.
+  std::vector<TrackerCamera<Scalar>> more_cameras;
+  /// A model point within this distance (m) of the observed depth along its ray is Visible;
+  /// farther behind it is Hidden, farther in front of it Free (PointVisibility).
+  Scalar visibility_margin = Scalar(0.015);
+  /// Hidden model points (behind the observed surface in every camera that has depth at
+  /// their pixel) take no part in the Voronoi step: the edges around them belong to the
+  /// surface in front. They follow by the constraints.
+  bool hidden_points_ignore_edges = true;
+  /// Edge pixels within this many pixels of a pixel of the foreign mask (the hand, the
+  /// robot's arm) are ignored: they outline that object (-1: use them all).
+  int foreign_edge_margin = 2;
   /// Edge points farther than this from every model point are ignored (m). Larger ranges
   /// let the ends of a flat opening be pulled along the outline of the cloth beyond it.
   Scalar range = Scalar(0.025);
@@ -68,9 +104,11 @@ struct TrackerSettings {
   /// The opening counts as occluded (not moved by vision) when at least this many of its
   /// points are occluded...
   int occlusion_min_points = 2;
-  /// ...and at least this fraction of them (0: any `occlusion_min_points` suffice; a hand
-  /// holding the rim hides a few points without stopping the tracking of the rest).
-  Scalar occlusion_min_fraction = Scalar(0.25);
+  /// ...and at least this fraction of them (0: any `occlusion_min_points` suffice). Below it
+  /// the opening is tracked with the points that are not hidden: a hand holding or lifting
+  /// the rim hides part of it (those points are Hidden, see `hidden_points_ignore_edges`)
+  /// without stopping the tracking of the rest.
+  Scalar occlusion_min_fraction = Scalar(0.75);
   SolverSettings<Scalar> solver = [] {
     SolverSettings<Scalar> s;
     s.iterations = 10;
@@ -91,6 +129,9 @@ struct OpeningDiagnostics {
   bool icp_accepted = false;          ///< the ICP motion was kept
   int voronoi_moved = 0;              ///< model points moved by the Voronoi step
   int free_space_moved = 0;           ///< model points moved out of observed free space
+  int visible_points = 0;             ///< model points on the observed surface (some camera)
+  int hidden_points = 0;              ///< model points hidden behind it (every camera with depth)
+  int held_points = 0;                ///< model points held by a grasp (Garment::grasp())
 };
 
 /// @brief Per-frame diagnostics of a Tracker.
@@ -98,31 +139,45 @@ template <class Scalar>
 struct FrameDiagnostics {
   std::vector<OpeningDiagnostics<Scalar>> openings;  ///< one per opening
   std::size_t edge_pixels = 0;              ///< edge pixels found in all regions of interest
+  int cameras = 1;                          ///< cameras whose frames were fused
   int occluded_openings = 0;                ///< openings not moved by vision
   Scalar constraint_violation = Scalar(0);  ///< largest violation after the solve
   double ms_edges = 0, ms_registration = 0, ms_solve = 0, ms_total = 0;  ///< timings
 };
 
+/// @brief One camera's data for Tracker::track(): its organized cloud (camera frame) and an
+/// optional mask of other objects (see the single-camera track()).
+template <class Cloud>
+struct CameraFrame {
+  const Cloud* cloud = nullptr;           ///< width x height organized cloud (required)
+  const std::uint8_t* foreign = nullptr;  ///< optional width x height mask, non-zero = other object
+};
+
 /// @brief Tracks every opening of a Garment (and, through its constraints, the skeleton) in
-/// a stream of organized clouds.
+/// a stream of organized clouds from one or more calibrated cameras.
 ///
-/// Per frame and opening: project the model into the image; on-off occlusion (another
-/// object in front of a model point by more than `occlusion_margin`: the opening is not
-/// moved by vision); edges in the opening's region of interest; edge points within `range`
-/// of the model; reverse ICP; the Voronoi step; then one constraint solve of the whole
-/// garment. After the first frame of a given size no heap memory is allocated.
+/// Per frame: predict (optional constant velocity); per camera and opening, project the
+/// model into the image, classify each model point's visibility (PointVisibility) and decide
+/// on-off occlusion (another object in front of a model point by more than
+/// `occlusion_margin`); edges in each opening's region of interest, one pass per camera;
+/// per opening, the edge points of all cameras within `range` of the model, reverse ICP and
+/// the Voronoi step on the fused set, then the free-space step per camera; then one
+/// constraint solve of the whole garment, grasps included (Garment::grasp()). After the
+/// first frame of a given size no heap memory is allocated.
 template <class Scalar_>
 class Tracker {
  public:
   using Scalar = Scalar_;
 
   /// @throws std::invalid_argument for bad settings.
-  explicit Tracker(const TrackerSettings<Scalar>& settings = {}) : detector_(settings.edges) {
-    set_settings(settings);
-  }
+  explicit Tracker(const TrackerSettings<Scalar>& settings = {}) { set_settings(settings); }
 
   /// Replaces the settings. @throws std::invalid_argument for bad values.
   void set_settings(const TrackerSettings<Scalar>& s) {
+    bool cameras_ok = true;
+    for (const auto& c : s.more_cameras)
+      cameras_ok = cameras_ok && c.intrinsics.fx > Scalar(0) && c.intrinsics.fy > Scalar(0) &&
+                   c.rotation.allFinite() && c.translation.allFinite();
     if (!(s.range > Scalar(0)) || !(s.voronoi_gain >= Scalar(0) && s.voronoi_gain <= Scalar(1)) ||
         s.min_edge_points < 1 || s.max_edge_points < s.min_edge_points ||
         !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
@@ -130,19 +185,35 @@ class Tracker {
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
         !(s.free_space_margin >= Scalar(0)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
-        s.free_space_window < 0 || s.free_space_window > 16 ||
+        s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
+        s.foreign_edge_margin > 16 ||
         !(s.occlusion_min_fraction >= Scalar(0) && s.occlusion_min_fraction <= Scalar(1)) ||
         !(s.intrinsics.fx > Scalar(0)) || !(s.intrinsics.fy > Scalar(0)) ||
-        !s.camera_rotation.allFinite() || !s.camera_translation.allFinite())
+        !s.camera_rotation.allFinite() || !s.camera_translation.allFinite() || !cameras_ok)
       throw std::invalid_argument("abcm::perception::Tracker: bad settings");
     settings_ = s;
-    detector_.set_settings(s.edges);
+    cameras_.clear();
+    cameras_.push_back(
+        TrackerCamera<Scalar>{s.intrinsics, s.camera_rotation, s.camera_translation, s.edges});
+    for (const auto& c : s.more_cameras)
+      cameras_.push_back(c);
+    views_.resize(cameras_.size());
+    for (std::size_t c = 0; c < cameras_.size(); ++c) {
+      if (!views_[c].detector)
+        views_[c].detector = std::make_unique<EdgeDetector<Scalar>>(cameras_[c].edges);
+      else
+        views_[c].detector->set_settings(cameras_[c].edges);
+    }
     edge_buffer_.resize(3, s.max_edge_points);
   }
   /// The settings.
   const TrackerSettings<Scalar>& settings() const { return settings_; }
-  /// The edge detector (its buffers show the last frame's regions of interest).
-  const EdgeDetector<Scalar>& edge_detector() const { return detector_; }
+  /// Number of cameras (1 + TrackerSettings::more_cameras.size()).
+  std::size_t camera_count() const { return cameras_.size(); }
+  /// The edge detector of camera `c` (its buffers show the last frame's regions of interest).
+  const EdgeDetector<Scalar>& edge_detector(std::size_t c = 0) const {
+    return *views_.at(c).detector;
+  }
   /// Forgets the motion history (call when the garment model is re-initialised).
   void reset() {
     velocity_.resize(3, 0);
@@ -150,155 +221,55 @@ class Tracker {
   }
   /// Diagnostics of the last frame.
   const FrameDiagnostics<Scalar>& diagnostics() const { return diag_; }
+  /// @brief Visibility of the points of opening `k` in the last frame, fused over the cameras
+  /// (Visible if some camera sees the point on the surface; else Free if some camera sees
+  /// through it; else Hidden if some camera has it behind the surface; else Unknown).
+  const std::vector<PointVisibility>& visibility(std::size_t k) const { return visibility_.at(k); }
 
-  /// @brief One tracking step of `garment` with the organized cloud of the current frame.
+  /// @brief One tracking step of `garment` with the organized cloud of camera 0.
   /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, ...).
   /// @param foreign optional width x height mask (row-major, non-zero = another object, e.g.
   ///        the robot's own arm rendered from its kinematics, or a skin-colour segmentation).
   ///        With a mask, only masked pixels in front of a model point occlude it, so the
   ///        garment's own cloth never freezes an opening; without one, any surface in front
   ///        by more than `occlusion_margin` does.
+  /// @throws std::invalid_argument when the settings name more than one camera.
   template <class Cloud>
   const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud,
                                         const std::uint8_t* foreign = nullptr) {
+    const CameraFrame<Cloud> frame{&cloud, foreign};
+    return track(garment, &frame, 1);
+  }
+
+  /// @brief One tracking step of `garment` with one frame per camera (`frames[c]` from camera
+  /// c of the settings), fusing their edge evidence.
+  /// @throws std::invalid_argument when `count` differs from camera_count() or a cloud is null.
+  template <class Cloud>
+  const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const CameraFrame<Cloud>* frames,
+                                        std::size_t count) {
+    if (count != cameras_.size())
+      throw std::invalid_argument("abcm::perception::Tracker::track: one frame per camera needed");
+    for (std::size_t c = 0; c < count; ++c)
+      if (!frames[c].cloud)
+        throw std::invalid_argument("abcm::perception::Tracker::track: null cloud");
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const std::size_t n_open = std::size_t(garment.opening_count());
-    if (diag_.openings.size() != n_open) diag_.openings.resize(n_open);
-    if (rects_.size() != n_open) rects_.resize(n_open);
-    if (velocity_.cols() != Index(n_open)) {
-      velocity_ = Points3<Scalar>::Zero(3, Index(n_open));
-      previous_ = Points3<Scalar>::Zero(3, Index(n_open));
-      for (std::size_t k = 0; k < n_open; ++k)
-        previous_.col(Index(k)) = garment.opening_center(Index(k));
+    prepare(garment);
+    predict(garment);
+    for (std::size_t c = 0; c < count; ++c)
+      project_model(garment, c, *frames[c].cloud, frames[c].foreign);
+    fuse_occlusion_and_visibility(garment);
+    for (std::size_t c = 0; c < count; ++c) {
+      View& view = views_[c];
+      view.detector->detect(*frames[c].cloud, cameras_[c].intrinsics, view.rects.data(),
+                            view.rects.size());
+      diag_.edge_pixels += view.detector->edge_count();
     }
-    // 0. constant-velocity prediction
-    if (settings_.prediction > Scalar(0))
-      for (std::size_t k = 0; k < n_open; ++k) {
-        auto P = garment.opening(Index(k)).component.points(garment.store());
-        P.colwise() += settings_.prediction * velocity_.col(Index(k));
-      }
-    diag_.occluded_openings = 0;
-    const auto& K = settings_.intrinsics;
-    const int W = int(cloud.width()), H = int(cloud.height());
-
-    // 1. regions of interest and on-off occlusion
-    for (std::size_t k = 0; k < n_open; ++k) {
-      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
-      od = OpeningDiagnostics<Scalar>{};
-      const auto P = garment.opening(Index(k)).component.points(garment.store());
-      Scalar umin = std::numeric_limits<Scalar>::infinity(), vmin = umin, umax = -umin,
-             vmax = -umin, zmin = umin;
-      int in_front = 0;
-      for (Index i = 0; i < P.cols(); ++i) {
-        const Vec3<Scalar> pc = to_camera(P.col(i));
-        Scalar u, v;
-        if (!K.project(pc, u, v)) continue;
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
-        zmin = std::min(zmin, pc(2));
-        const int ui = int(std::lround(u)), vi = int(std::lround(v));
-        if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
-        const Scalar zo = Scalar(cloud.point(ui, vi)(2));
-        if (foreign && !foreign[std::size_t(vi) * std::size_t(W) + std::size_t(ui)]) continue;
-        if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
-      }
-      od.occluded_points = in_front;
-      od.occluded = in_front >= settings_.occlusion_min_points &&
-                    Scalar(in_front) >= settings_.occlusion_min_fraction * Scalar(P.cols());
-      PixelRect r{};
-      if (!od.occluded && zmin < std::numeric_limits<Scalar>::infinity()) {
-        const Scalar margin = settings_.range * K.fx / zmin + Scalar(2);
-        r.x0 = int(std::max(Scalar(0), std::floor(umin - margin)));
-        r.y0 = int(std::max(Scalar(0), std::floor(vmin - margin)));
-        r.x1 = int(std::min(Scalar(W), std::ceil(umax + margin) + Scalar(1)));
-        r.y1 = int(std::min(Scalar(H), std::ceil(vmax + margin) + Scalar(1)));
-        if (r.empty()) r = PixelRect{};
-      }
-      rects_[k] = r;
-      if (od.occluded) ++diag_.occluded_openings;
-    }
-
-    // 2. edges in the regions of interest
-    detector_.detect(cloud, K, rects_.data(), rects_.size());
-    diag_.edge_pixels = detector_.edge_count();
     const auto t1 = clock::now();
-
-    // 3. per opening: edge points in range, reverse ICP, Voronoi step, free space
-    const Scalar range2 = settings_.range * settings_.range;
-    IcpSettings<Scalar> icp = settings_.icp;
-    if (!(icp.max_distance > Scalar(0))) icp.max_distance = settings_.range;
-    for (std::size_t k = 0; k < n_open; ++k) {
-      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
-      if (od.occluded) continue;
-      auto P = garment.opening(Index(k)).component.points(garment.store());
-      const std::size_t total = detector_.edge_count(k);
-      const std::int32_t* px = detector_.edges(k);
-      // first pass: count in range, to pick a regular subsample stride
-      int m = 0;
-      const std::size_t cap = std::size_t(settings_.max_edge_points);
-      std::size_t in_range = 0;
-      for (std::size_t e = 0; e < total; ++e)
-        in_range += in_range_of(P, px[e], range2) ? 1 : 0;
-      const std::size_t stride = in_range > cap ? (in_range + cap - 1) / cap : 1;
-      std::size_t seen = 0;
-      for (std::size_t e = 0; e < total && m < settings_.max_edge_points; ++e) {
-        Vec3<Scalar> q;
-        if (!in_range_of(P, px[e], range2, &q)) continue;
-        if (seen++ % stride != 0) continue;
-        edge_buffer_.col(m++) = q;
-      }
-      od.edge_points = m;
-      bool voronoi_ran = false;
-      if (m >= settings_.min_edge_points) {
-        const auto E = edge_buffer_.leftCols(m);
-        if (settings_.use_icp) {
-          if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
-          backup_.leftCols(P.cols()) = P;
-          const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
-          od.icp_rms_before = res.rms_before;
-          od.icp_rms_after = res.rms_after;
-          // A rigid motion that does not explain the edges clearly better (edges of several
-          // structures, a partly visible rim) is rejected: the Voronoi step alone follows them.
-          const Scalar angle = Eigen::AngleAxis<Scalar>(res.rotation).angle();
-          const bool accept = res.moved &&
-                              res.rms_after <= settings_.icp_min_improvement * res.rms_before &&
-                              angle <= settings_.icp_max_rotation;
-          if (!accept) {
-            P = backup_.leftCols(P.cols());
-            od.icp_rms_after = od.icp_rms_before;
-          }
-          od.icp_accepted = accept;
-          od.moved = od.moved || accept;
-        }
-        if (settings_.use_voronoi) {
-          od.voronoi_moved =
-              int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
-          od.moved = od.moved || od.voronoi_moved > 0;
-          voronoi_ran = true;
-        }
-      }
-      if (settings_.free_space_margin > Scalar(0)) {
-        // only points without edges of their own: an edge is positive evidence
-        od.free_space_moved =
-            free_space_step(P, cloud, voronoi_ran ? voronoi_.counts.data() : nullptr);
-        od.moved = od.moved || od.free_space_moved > 0;
-      }
-    }
+    for (std::size_t k = 0; k < diag_.openings.size(); ++k)
+      if (!diag_.openings[k].occluded) register_and_deform(garment, k, frames, count);
     const auto t2 = clock::now();
-
-    // 4. constraint solve of the whole garment (openings, skeleton, attachments)
-    const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
-    diag_.constraint_violation = stats.max_violation_after;
-    for (std::size_t k = 0; k < n_open; ++k) {
-      const Vec3<Scalar> c = garment.opening_center(Index(k));
-      // no vision, no motion estimate: an occluded opening is not extrapolated further
-      velocity_.col(Index(k)) = diag_.openings[k].moved ? Vec3<Scalar>(c - previous_.col(Index(k)))
-                                                        : Vec3<Scalar>::Zero();
-      previous_.col(Index(k)) = c;
-    }
+    solve(garment);
     const auto t3 = clock::now();
     const auto ms = [](auto a, auto b) {
       return std::chrono::duration<double, std::milli>(b - a).count();
@@ -311,13 +282,281 @@ class Tracker {
   }
 
  private:
-  // Is edge pixel `pixel` within `range` of a model point? Writes it in the model frame.
+  // Per camera: its edge detector, and per opening its region of interest, whether it is
+  // occluded and each point's visibility.
+  struct View {
+    std::unique_ptr<EdgeDetector<Scalar>> detector;
+    std::vector<PixelRect> rects;
+    std::vector<char> occluded;
+    std::vector<int> occluded_points;
+    std::vector<std::vector<PointVisibility>> visibility;
+  };
+
+  // Sizes the per-frame buffers for `garment` (allocates only when the garment changes).
+  void prepare(const Garment<Scalar>& garment) {
+    const std::size_t n_open = std::size_t(garment.opening_count());
+    diag_.openings.assign(n_open, OpeningDiagnostics<Scalar>{});
+    diag_.edge_pixels = 0;
+    diag_.occluded_openings = 0;
+    diag_.cameras = int(cameras_.size());
+    const auto size_all = [&](std::vector<std::vector<PointVisibility>>& v) {
+      v.resize(n_open);
+      for (std::size_t k = 0; k < n_open; ++k)
+        v[k].assign(std::size_t(garment.opening(Index(k)).component.count),
+                    PointVisibility::Unknown);
+    };
+    size_all(visibility_);
+    for (View& view : views_) {
+      view.rects.assign(n_open, PixelRect{});
+      view.occluded.assign(n_open, 0);
+      view.occluded_points.assign(n_open, 0);
+      size_all(view.visibility);
+    }
+    if (velocity_.cols() != Index(n_open)) {
+      velocity_ = Points3<Scalar>::Zero(3, Index(n_open));
+      previous_ = Points3<Scalar>::Zero(3, Index(n_open));
+      for (std::size_t k = 0; k < n_open; ++k)
+        previous_.col(Index(k)) = garment.opening_center(Index(k));
+    }
+  }
+
+  // 0. constant-velocity prediction
+  void predict(Garment<Scalar>& garment) const {
+    if (!(settings_.prediction > Scalar(0))) return;
+    for (Index k = 0; k < garment.opening_count(); ++k) {
+      auto P = garment.opening(k).component.points(garment.store());
+      P.colwise() += settings_.prediction * velocity_.col(k);
+    }
+  }
+
+  // 1. camera c: each opening's region of interest, on-off occlusion, point visibility
+  template <class Cloud>
+  void project_model(const Garment<Scalar>& garment, std::size_t c, const Cloud& cloud,
+                     const std::uint8_t* foreign) {
+    View& view = views_[c];
+    const auto& K = cameras_[c].intrinsics;
+    const int W = int(cloud.width()), H = int(cloud.height());
+    for (std::size_t k = 0; k < view.rects.size(); ++k) {
+      const auto P = garment.opening(Index(k)).component.points(garment.store());
+      Scalar umin = std::numeric_limits<Scalar>::infinity(), vmin = umin, umax = -umin,
+             vmax = -umin, zmin = umin;
+      int in_front = 0;
+      for (Index i = 0; i < P.cols(); ++i) {
+        const Vec3<Scalar> pc = to_camera(c, P.col(i));
+        Scalar u, v;
+        if (!K.project(pc, u, v)) continue;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+        zmin = std::min(zmin, pc(2));
+        const int ui = int(std::lround(u)), vi = int(std::lround(v));
+        if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
+        const Scalar zo = Scalar(cloud.point(ui, vi)(2));
+        if (zo > Scalar(0)) {  // NaN (no depth) leaves the point Unknown
+          view.visibility[k][std::size_t(i)] =
+              zo < pc(2) - settings_.visibility_margin   ? PointVisibility::Hidden
+              : zo > pc(2) + settings_.visibility_margin ? PointVisibility::Free
+                                                         : PointVisibility::Visible;
+        }
+        if (foreign && !foreign[std::size_t(vi) * std::size_t(W) + std::size_t(ui)]) continue;
+        if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
+      }
+      view.occluded_points[k] = in_front;
+      view.occluded[k] = in_front >= settings_.occlusion_min_points &&
+                         Scalar(in_front) >= settings_.occlusion_min_fraction * Scalar(P.cols());
+      PixelRect r{};
+      if (!view.occluded[k] && zmin < std::numeric_limits<Scalar>::infinity()) {
+        const Scalar margin = settings_.range * K.fx / zmin + Scalar(2);
+        r.x0 = int(std::max(Scalar(0), std::floor(umin - margin)));
+        r.y0 = int(std::max(Scalar(0), std::floor(vmin - margin)));
+        r.x1 = int(std::min(Scalar(W), std::ceil(umax + margin) + Scalar(1)));
+        r.y1 = int(std::min(Scalar(H), std::ceil(vmax + margin) + Scalar(1)));
+        if (r.empty()) r = PixelRect{};
+      }
+      view.rects[k] = r;
+    }
+  }
+
+  // An opening is occluded when every camera finds it occluded; a point's visibility is
+  // the most informative of the cameras' (Visible, then Free, then Hidden).
+  void fuse_occlusion_and_visibility(const Garment<Scalar>& garment) {
+    for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
+      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
+      od.occluded = true;
+      for (const View& view : views_) {
+        od.occluded = od.occluded && view.occluded[k];
+        od.occluded_points += view.occluded_points[k];
+      }
+      if (od.occluded) ++diag_.occluded_openings;
+      const auto& bc = garment.opening(Index(k)).component;
+      for (std::size_t i = 0; i < visibility_[k].size(); ++i) {
+        PointVisibility best = PointVisibility::Unknown;
+        for (const View& view : views_) {
+          const PointVisibility v = view.visibility[k][i];
+          if (rank(v) > rank(best)) best = v;
+        }
+        visibility_[k][i] = best;
+        od.visible_points += best == PointVisibility::Visible ? 1 : 0;
+        od.hidden_points += best == PointVisibility::Hidden ? 1 : 0;
+        od.held_points += garment.is_held(bc.first + Index(i)) ? 1 : 0;
+      }
+    }
+  }
+  static int rank(PointVisibility v) {
+    switch (v) {
+      case PointVisibility::Visible:
+        return 3;
+      case PointVisibility::Free:
+        return 2;
+      case PointVisibility::Hidden:
+        return 1;
+      case PointVisibility::Unknown:
+        return 0;
+    }
+    return 0;
+  }
+
+  // 3. opening k: edge points of every camera in range, reverse ICP, Voronoi step, free space
+  template <class Cloud>
+  void register_and_deform(Garment<Scalar>& garment, std::size_t k,
+                           const CameraFrame<Cloud>* frames, std::size_t count) {
+    OpeningDiagnostics<Scalar>& od = diag_.openings[k];
+    auto P = garment.opening(Index(k)).component.points(garment.store());
+    const int m = gather_edges(P, k, frames);
+    od.edge_points = m;
+    bool voronoi_ran = false;
+    if (m >= settings_.min_edge_points) {
+      const auto E = edge_buffer_.leftCols(m);
+      if (settings_.use_icp) register_rigidly(P, E, od);
+      if (settings_.use_voronoi) {
+        od.voronoi_moved = voronoi(P, E, k);
+        od.moved = od.moved || od.voronoi_moved > 0;
+        voronoi_ran = true;
+      }
+    }
+    if (settings_.free_space_margin > Scalar(0))
+      for (std::size_t c = 0; c < count; ++c) {
+        // only points without edges of their own: an edge is positive evidence
+        od.free_space_moved +=
+            free_space_step(c, P, *frames[c].cloud, voronoi_ran ? voronoi_.counts.data() : nullptr);
+      }
+    od.moved = od.moved || od.free_space_moved > 0;
+  }
+
+  // The edge points of opening k within `range` of its points P, from every camera that does
+  // not find it occluded, into edge_buffer_ (model frame; a regular subsample of at most
+  // `max_edge_points`). Edge pixels on or next to another object (the camera's foreign mask,
+  // `foreign_edge_margin` pixels around it) are that object's outline, not the garment's, and
+  // are skipped. Returns their number.
+  template <class DP, class Cloud>
+  int gather_edges(const Eigen::MatrixBase<DP>& P, std::size_t k,
+                   const CameraFrame<Cloud>* frames) {
+    const Scalar range2 = settings_.range * settings_.range;
+    const auto usable = [&](std::size_t c, std::int32_t pixel) {
+      const std::uint8_t* mask = frames[c].foreign;
+      if (!mask || settings_.foreign_edge_margin < 0) return true;
+      const int W = int(views_[c].detector->width()), H = int(views_[c].detector->height());
+      const int x = int(pixel % W), y = int(pixel / W), r = settings_.foreign_edge_margin;
+      for (int yy = std::max(0, y - r); yy <= std::min(H - 1, y + r); ++yy)
+        for (int xx = std::max(0, x - r); xx <= std::min(W - 1, x + r); ++xx)
+          if (mask[std::size_t(yy) * std::size_t(W) + std::size_t(xx)]) return false;
+      return true;
+    };
+    // first pass: count in range, to pick a regular subsample stride
+    std::size_t in_range = 0;
+    for (std::size_t c = 0; c < views_.size(); ++c) {
+      if (views_[c].occluded[k]) continue;
+      const EdgeDetector<Scalar>& det = *views_[c].detector;
+      const std::int32_t* px = det.edges(k);
+      for (std::size_t e = 0, n = det.edge_count(k); e < n; ++e)
+        in_range += usable(c, px[e]) && in_range_of(c, P, px[e], range2) ? 1 : 0;
+    }
+    const std::size_t cap = std::size_t(settings_.max_edge_points);
+    const std::size_t stride = in_range > cap ? (in_range + cap - 1) / cap : 1;
+    std::size_t seen = 0;
+    int m = 0;
+    for (std::size_t c = 0; c < views_.size() && m < settings_.max_edge_points; ++c) {
+      if (views_[c].occluded[k]) continue;
+      const EdgeDetector<Scalar>& det = *views_[c].detector;
+      const std::int32_t* px = det.edges(k);
+      for (std::size_t e = 0, n = det.edge_count(k); e < n && m < settings_.max_edge_points; ++e) {
+        Vec3<Scalar> q;
+        if (!usable(c, px[e]) || !in_range_of(c, P, px[e], range2, &q)) continue;
+        if (seen++ % stride != 0) continue;
+        edge_buffer_.col(m++) = q;
+      }
+    }
+    return m;
+  }
+
+  // Reverse ICP of P onto the edges E; the motion is kept only when it explains the edges
+  // clearly better (edges of several structures, a partly visible rim: the Voronoi step
+  // alone follows them).
+  template <class DP, class DE>
+  void register_rigidly(Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& E,
+                        OpeningDiagnostics<Scalar>& od) {
+    IcpSettings<Scalar> icp = settings_.icp;
+    if (!(icp.max_distance > Scalar(0))) icp.max_distance = settings_.range;
+    if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
+    backup_.leftCols(P.cols()) = P;
+    const IcpResult<Scalar> res = reverse_icp<Scalar>(P, E, icp);
+    od.icp_rms_before = res.rms_before;
+    od.icp_rms_after = res.rms_after;
+    const Scalar angle = Eigen::AngleAxis<Scalar>(res.rotation).angle();
+    const bool accept = res.moved &&
+                        res.rms_after <= settings_.icp_min_improvement * res.rms_before &&
+                        angle <= settings_.icp_max_rotation;
+    if (!accept) {
+      P = backup_.leftCols(P.cols());
+      od.icp_rms_after = od.icp_rms_before;
+    }
+    od.icp_accepted = accept;
+    od.moved = od.moved || accept;
+  }
+
+  // The Voronoi step of opening k; Hidden points keep their place when
+  // `hidden_points_ignore_edges` (their regions' edges belong to the surface in front).
+  template <class DP, class DE>
+  int voronoi(Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& E, std::size_t k) {
+    const bool keep_hidden = settings_.hidden_points_ignore_edges;
+    if (keep_hidden) {
+      if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
+      backup_.leftCols(P.cols()) = P;
+    }
+    int moved = int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
+    if (keep_hidden)
+      for (Index i = 0; i < P.cols(); ++i)
+        if (visibility_[k][std::size_t(i)] == PointVisibility::Hidden &&
+            voronoi_.counts[std::size_t(i)] > 0) {
+          P.col(i) = backup_.col(i);
+          --moved;
+        }
+    return moved;
+  }
+
+  // 4. constraint solve of the whole garment (openings, skeleton, attachments, grasps)
+  void solve(Garment<Scalar>& garment) {
+    const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
+    diag_.constraint_violation = stats.max_violation_after;
+    for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
+      const Vec3<Scalar> ctr = garment.opening_center(Index(k));
+      // no vision, no motion estimate: an occluded opening is not extrapolated further
+      velocity_.col(Index(k)) = diag_.openings[k].moved
+                                    ? Vec3<Scalar>(ctr - previous_.col(Index(k)))
+                                    : Vec3<Scalar>::Zero();
+      previous_.col(Index(k)) = ctr;
+    }
+  }
+
+  // Is edge pixel `pixel` of camera c within `range` of a model point? Writes it in the
+  // model frame.
   template <class DP>
-  bool in_range_of(const Eigen::MatrixBase<DP>& P, std::int32_t pixel, Scalar range2,
+  bool in_range_of(std::size_t c, const Eigen::MatrixBase<DP>& P, std::int32_t pixel, Scalar range2,
                    Vec3<Scalar>* out = nullptr) const {
-    const Vec3<Scalar> pc = detector_.point(pixel);
+    const Vec3<Scalar> pc = views_[c].detector->point(pixel);
     if (!pc.allFinite()) return false;
-    const Vec3<Scalar> q = to_model(pc);
+    const Vec3<Scalar> q = to_model(c, pc);
     Scalar d2;
     detail::nearest_point(P, q, d2);
     if (!(d2 <= range2)) return false;
@@ -325,25 +564,27 @@ class Tracker {
     return true;
   }
 
-  // Model frame -> camera frame, and back (the camera pose of the settings).
+  // Model frame -> camera c's frame, and back (the camera poses of the settings).
   template <class DP>
-  Vec3<Scalar> to_camera(const Eigen::MatrixBase<DP>& p) const {
-    return settings_.camera_rotation.transpose() * (Vec3<Scalar>(p) - settings_.camera_translation);
+  Vec3<Scalar> to_camera(std::size_t c, const Eigen::MatrixBase<DP>& p) const {
+    return cameras_[c].rotation.transpose() * (Vec3<Scalar>(p) - cameras_[c].translation);
   }
-  Vec3<Scalar> to_model(const Vec3<Scalar>& pc) const {
-    return settings_.camera_rotation * pc + settings_.camera_translation;
+  Vec3<Scalar> to_model(std::size_t c, const Vec3<Scalar>& pc) const {
+    return cameras_[c].rotation * pc + cameras_[c].translation;
   }
 
-  // The free-space step for the model points P (model frame) of one opening, skipping the
-  // points with a non-zero `edge_counts` entry (when given); returns the number moved.
+  // The free-space step in camera c for the model points P (model frame) of one opening,
+  // skipping the points with a non-zero `edge_counts` entry (when given); returns the number
+  // moved.
   template <class DP, class Cloud>
-  int free_space_step(Eigen::MatrixBase<DP>& P, const Cloud& cloud, const int* edge_counts) const {
-    const auto& K = settings_.intrinsics;
+  int free_space_step(std::size_t c, Eigen::MatrixBase<DP>& P, const Cloud& cloud,
+                      const int* edge_counts) const {
+    const auto& K = cameras_[c].intrinsics;
     const int W = int(cloud.width()), H = int(cloud.height()), r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;
-      const Vec3<Scalar> pc = to_camera(P.col(i));
+      const Vec3<Scalar> pc = to_camera(c, P.col(i));
       Scalar u, v;
       if (!K.project(pc, u, v)) continue;
       const int ui = int(std::lround(u)), vi = int(std::lround(v));
@@ -362,16 +603,17 @@ class Tracker {
         }
       if (!through) continue;
       const Scalar scale = Scalar(1) + settings_.free_space_gain * (nearest - pc(2)) / pc(2);
-      P.col(i) = to_model(pc * scale);
+      P.col(i) = to_model(c, pc * scale);
       ++moved;
     }
     return moved;
   }
 
   TrackerSettings<Scalar> settings_;
-  EdgeDetector<Scalar> detector_;
+  std::vector<TrackerCamera<Scalar>> cameras_;  // camera 0 from the settings' fields, then more
+  std::vector<View> views_;                     // one per camera
+  std::vector<std::vector<PointVisibility>> visibility_;  // per opening and point, fused
   FrameDiagnostics<Scalar> diag_;
-  std::vector<PixelRect> rects_;
   Points3<Scalar> edge_buffer_, backup_;
   Points3<Scalar> velocity_, previous_;  // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;

@@ -53,7 +53,9 @@ struct ScenarioOptions {
   bool make_cloud = true;               ///< fill Frame::cloud (the organized point cloud)
   bool slip = false;                    ///< dress: the grasp lets go at `slip_frame`
   int slip_frame = 75;                  ///< dress: frame of the slip
-  Camera<Scalar> camera = Camera<Scalar>::kinect_above_table();  ///< the sensor
+  Camera<Scalar> camera = Camera<Scalar>::kinect_above_table();  ///< the sensor (view 0)
+  /// More sensors watching the same scene: views 1, 2, ... of Scenario::render(frame, view).
+  std::vector<Camera<Scalar>> extra_cameras;
 };
 
 /// @brief Ground truth of one opening in one frame.
@@ -84,12 +86,15 @@ struct SkeletonTruth {
 /// @brief Ground truth of one frame.
 template <class Scalar>
 struct FrameTruth {
-  int frame = 0;                               ///< frame index
-  Scalar time = Scalar(0);                     ///< seconds since the start
-  std::string category;                        ///< garment category
-  bool flat = false;                           ///< the garment lies flat on the table
-  bool grasped = false;                        ///< the hand holds the garment
-  Vec3<Scalar> hand = Vec3<Scalar>::Zero();    ///< hand (grasp point) position, table frame
+  int frame = 0;                             ///< frame index
+  Scalar time = Scalar(0);                   ///< seconds since the start
+  std::string category;                      ///< garment category
+  bool flat = false;                         ///< the garment lies flat on the table
+  bool grasped = false;                      ///< the hand holds the garment
+  Vec3<Scalar> hand = Vec3<Scalar>::Zero();  ///< hand (grasp point) position, table frame
+  /// hand rotation relative to its pose at grasp time (table frame): with `hand`, the pose a
+  /// robot knows from its forward kinematics, or a hand tracker reports
+  Eigen::Matrix<Scalar, 3, 3> hand_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   std::vector<OpeningTruth<Scalar>> openings;  ///< per template opening
   SkeletonTruth<Scalar> skeleton;              ///< skeleton
 };
@@ -135,8 +140,11 @@ class Scenario {
         seed_(seed),
         template_(options.vary ? vary_template(garment, seed, options.variation) : garment),
         mesh_(make_garment_mesh(template_, options.mesh)),
-        renderer_(options.camera,
-                  TableSettings<Scalar>{Scalar(0.8), Scalar(0.6), options.background, seed + 17}) {
+        renderers_() {
+    const TableSettings<Scalar> table{Scalar(0.8), Scalar(0.6), options.background, seed + 17};
+    renderers_.emplace_back(options.camera, table);
+    for (const auto& c : options.extra_cameras)
+      renderers_.emplace_back(c, table);
     bool known = false;
     for (const auto& n : scenario_names())
       known = known || n == scenario;
@@ -157,8 +165,12 @@ class Scenario {
   const GarmentMesh<Scalar>& mesh() const { return mesh_; }
   /// The cloth (positions in the table frame).
   const Cloth<Scalar>& cloth() const { return *cloth_; }
-  /// The camera.
+  /// The camera of view 0 (ScenarioOptions::camera).
   const Camera<Scalar>& camera() const { return options_.camera; }
+  /// The camera of view `view` (0 = ScenarioOptions::camera, then the extra cameras).
+  const Camera<Scalar>& camera(std::size_t view) const { return renderers_.at(view).camera(); }
+  /// Number of views (sensors): 1 + ScenarioOptions::extra_cameras.size().
+  std::size_t view_count() const { return renderers_.size(); }
   /// The options (cloth.time_step set to the actual step).
   const ScenarioOptions<Scalar>& options() const { return options_; }
   /// Current frame index (0 after construction).
@@ -187,8 +199,9 @@ class Scenario {
     return render();
   }
 
-  /// @brief Ground truth of the current state.
-  FrameTruth<Scalar> ground_truth() const {
+  /// @brief Ground truth of the current state, camera-frame and image quantities for view
+  /// `view`'s camera.
+  FrameTruth<Scalar> ground_truth(std::size_t view = 0) const {
     FrameTruth<Scalar> gt;
     gt.frame = frame_;
     gt.time = time();
@@ -197,7 +210,8 @@ class Scenario {
     gt.flat = x.row(2).maxCoeff() < Scalar(0.012);
     gt.grasped = !cloth_->grasped().empty();
     gt.hand = hand_now_;
-    const auto& cam = options_.camera;
+    gt.hand_rotation = hand_rotation_;
+    const auto& cam = camera(view);
     for (std::size_t k = 0; k < mesh_.opening_loops.size(); ++k) {
       OpeningTruth<Scalar> o;
       o.name = template_.openings[k].name;
@@ -230,39 +244,42 @@ class Scenario {
     return gt;
   }
 
-  /// @brief Renders the current state: depth, colour, labels, cloud and ground truth.
-  Frame<Scalar> render() {
+  /// @brief Renders the current state as view `view`'s sensor sees it: depth, colour,
+  /// labels, cloud and ground truth.
+  Frame<Scalar> render(std::size_t view = 0) {
     Frame<Scalar> f;
-    render(f);
+    render(f, view);
     return f;
   }
 
-  /// @brief Renders the current state into `f`, reusing its image and cloud storage (the
-  /// allocation-free form for a per-frame loop).
-  void render(Frame<Scalar>& f) {
+  /// @brief Renders the current state as view `view`'s sensor sees it into `f`, reusing its
+  /// image and cloud storage (the allocation-free form for a per-frame loop).
+  /// @throws std::out_of_range for a view >= view_count().
+  void render(Frame<Scalar>& f, std::size_t view = 0) {
+    Renderer<Scalar>& renderer = renderers_.at(view);
     f.index = frame_;
     f.time = time();
     RenderBuffers& buf = buffers_;
     buf.depth.swap(f.depth);
     std::swap(buf.color, f.color);
     std::swap(buf.label, f.label);
-    renderer_.begin(buf);
-    renderer_.draw(buf, cloth_->positions(), mesh_.triangles, albedo_, kLabelGarment);
+    renderer.begin(buf);
+    renderer.draw(buf, cloth_->positions(), mesh_.triangles, albedo_, kLabelGarment);
     const Scalar t = time();
     if (options_.show_hand && !trajectory_.keys.empty()) {
       const auto arm = make_arm_mesh<Scalar>(hand_now_, hand_now_ + shoulder_offset_);
-      renderer_.draw(buf, arm.vertices, arm.triangles, skin_, kLabelHand);
+      renderer.draw(buf, arm.vertices, arm.triangles, skin_, kLabelHand);
     }
     if (options_.crossing_arm) {
       const Scalar phase = std::fmod(t / Scalar(4), Scalar(1));
       const Vec3<Scalar> p(Scalar(-0.5) + phase, Scalar(-0.05), Scalar(0.22));
       const auto arm =
           make_arm_mesh<Scalar>(p, p + Vec3<Scalar>(Scalar(0.1), Scalar(0.7), Scalar(0.3)));
-      renderer_.draw(buf, arm.vertices, arm.triangles, skin_, kLabelHand);
+      renderer.draw(buf, arm.vertices, arm.triangles, skin_, kLabelHand);
     }
-    f.truth = ground_truth();
+    f.truth = ground_truth(view);
     // visibility from the clean z-buffer (infinite where empty)
-    const auto& k = options_.camera.intrinsics;
+    const auto& k = renderer.camera().intrinsics;
     for (auto& o : f.truth.openings)
       for (Index i = 0; i < o.loop_image.cols(); ++i) {
         const Scalar u = o.loop_image(0, i), v = o.loop_image(1, i);
@@ -273,8 +290,11 @@ class Scenario {
         const float zb = buf.depth(py, px);
         o.visible[std::size_t(i)] = !(Scalar(zb) < o.loop_camera(2, i) - Scalar(0.01));
       }
-    if (!options_.noise.enabled) renderer_.finish(buf);  // the noise pass maps +inf to NaN too
-    apply_kinect_noise(buf, options_.noise, detail::mix64(seed_ * 7919ULL + std::uint64_t(frame_)),
+    if (!options_.noise.enabled) renderer.finish(buf);  // the noise pass maps +inf to NaN too
+    // view 0 keeps the noise of a single-sensor scene; every view has its own
+    apply_kinect_noise(buf, options_.noise,
+                       detail::mix64(seed_ * 7919ULL + std::uint64_t(frame_) +
+                                     0x9E3779B97F4A7C15ULL * std::uint64_t(view)),
                        scratch_);
     buf.depth.swap(f.depth);
     std::swap(buf.color, f.color);
@@ -450,9 +470,8 @@ class Scenario {
       cloth_->release();
       released_ = true;
     }
-    const Eigen::Matrix<Scalar, 3, 3> r =
-        Eigen::AngleAxis<Scalar>(k.yaw, Vec3<Scalar>::UnitZ()).toRotationMatrix();
-    cloth_->set_hand(hand_now_, r);
+    hand_rotation_ = Eigen::AngleAxis<Scalar>(k.yaw, Vec3<Scalar>::UnitZ()).toRotationMatrix();
+    cloth_->set_hand(hand_now_, hand_rotation_);
   }
 
   /// Barycentric embedding of a template point in the front/back triangle pair holding it.
@@ -500,10 +519,11 @@ class Scenario {
   std::uint64_t seed_;
   GarmentTemplate<Scalar> template_;
   GarmentMesh<Scalar> mesh_;
-  Renderer<Scalar> renderer_;
+  std::vector<Renderer<Scalar>> renderers_;  // one per view
   std::unique_ptr<Cloth<Scalar>> cloth_;
   std::function<Eigen::Matrix<Scalar, 2, 1>(const Eigen::Matrix<Scalar, 2, 1>&)> place_;
   Vec3<Scalar> albedo_, skin_, shoulder_offset_, hand_now_ = Vec3<Scalar>::Zero();
+  Eigen::Matrix<Scalar, 3, 3> hand_rotation_ = Eigen::Matrix<Scalar, 3, 3>::Identity();
   HandTrajectory<Scalar> trajectory_;
   std::vector<Index> grasp_vertices_;
   Eigen::Matrix<Scalar, 2, 1> grasp_uv_ = Eigen::Matrix<Scalar, 2, 1>::Zero();

@@ -5,8 +5,11 @@
 /// every constraint.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -14,10 +17,12 @@
 #include <utility>
 #include <vector>
 
+#include "../constraints/grasp.hpp"
 #include "../geometry/rigid_motion.hpp"  // also the Kabsch rotation of perception
 #include "../solver/solver.hpp"
 #include "abcm_builder.hpp"
 #include "boundary_component.hpp"
+#include "grasp_settings.hpp"
 #include "skeleton.hpp"
 
 namespace abcm {
@@ -82,11 +87,12 @@ struct ExtendSolver<Solver<Cs...>, Extra...> {
 
 /// @brief The solver type of a Garment: every ABCM constraint kind of AbcmSolver (distance,
 /// angle, minimum distance, planarity, writhe when AbcmSolver holds it), which also serve
-/// the skeleton's stretching and bending, then C5 and C6.
+/// the skeleton's stretching and bending, then C5, C6 and, last in every sweep, the grasps
+/// (so that held points end each sweep where the gripper holds them).
 template <class Scalar>
 using GarmentSolver =
     typename detail::ExtendSolver<AbcmSolver<Scalar>, ConnectednessConstraint<Scalar>,
-                                  AlignmentConstraint<Scalar>>::type;
+                                  AlignmentConstraint<Scalar>, GraspConstraint<Scalar>>::type;
 
 /// @brief One opening of a garment given by its points (input of the Garment constructor).
 template <class Scalar>
@@ -300,6 +306,117 @@ class Garment {
         move(br.first + i);
     reference_ = x;  // calling it again before the next solve moves nothing
   }
+  /// @brief Grasp `id` holds the model points `particles` (store indices) from now on, the
+  /// gripper being at `pose` (model frame): each is tied (GraspConstraint) to the point of the
+  /// gripper frame where it is now. Replaces an earlier grasp with the same id.
+  /// @throws std::invalid_argument for an index out of range, a non-finite pose or bad settings.
+  void grasp(int id, const std::vector<Index>& particles, const RigidMotion<Scalar>& pose,
+             const GraspSettings<Scalar>& settings = {}) {
+    check_grasp(pose, settings);
+    for (Index i : particles)
+      if (i < 0 || i >= store_.size())
+        throw std::invalid_argument("abcm::Garment::grasp: particle index out of range");
+    release(id);
+    const auto& x = store_.positions();
+    for (Index i : particles)
+      add_grasp_constraint(GraspConstraint<Scalar>::hold(
+          i, x.col(i), pose.rotation, pose.translation, settings.slack, id,
+          ConstraintSettings<Scalar>{settings.strength, Scalar(0)}));
+    grasp_poses_.push_back({id, pose, settings});
+  }
+
+  /// @brief Grasp `id` at the gripper's tool point `point` (model frame), the gripper being
+  /// at `pose`: the boundary points within `settings.radius` of `point` are held rigidly;
+  /// when none is that close, the nearest boundary point within `settings.reach` is tethered
+  /// to the tool point (it stays within its present distance of it: the cloth between the
+  /// fingers and the rim does not stretch). Returns the particles held (empty: nothing within
+  /// reach, no grasp made).
+  /// @throws std::invalid_argument for a non-finite point or pose or bad settings.
+  std::vector<Index> grasp_near(int id, const Vec3<Scalar>& point, const RigidMotion<Scalar>& pose,
+                                const GraspSettings<Scalar>& settings = {}) {
+    check_grasp(pose, settings);
+    if (!point.allFinite())
+      throw std::invalid_argument("abcm::Garment::grasp_near: non-finite grasp point");
+    release(id);
+    const auto& x = store_.positions();
+    std::vector<Index> held;
+    Index nearest = -1;
+    Scalar best = std::numeric_limits<Scalar>::infinity();
+    for (const auto& o : openings_)
+      for (Index i = o.component.first; i < o.component.first + o.component.count; ++i) {
+        const Scalar d = (x.col(i) - point).norm();
+        if (d <= settings.radius) held.push_back(i);
+        if (d < best) {
+          best = d;
+          nearest = i;
+        }
+      }
+    const ConstraintSettings<Scalar> cs{settings.strength, Scalar(0)};
+    if (!held.empty()) {
+      for (Index i : held)
+        add_grasp_constraint(GraspConstraint<Scalar>::hold(
+            i, x.col(i), pose.rotation, pose.translation, settings.slack, id, cs));
+    } else if (nearest >= 0 && best <= settings.reach) {
+      // a tether: the target is the tool point, the slack the present distance
+      GraspConstraint<Scalar> c = GraspConstraint<Scalar>::hold(
+          nearest, point, pose.rotation, pose.translation, best + settings.slack, id, cs);
+      add_grasp_constraint(c);
+      held.push_back(nearest);
+    }
+    if (!held.empty()) grasp_poses_.push_back({id, pose, settings});
+    return held;
+  }
+
+  /// @brief The gripper of grasp `id` is now at `pose`: the targets of its points move with
+  /// it, and every rigidly held point is put on its target at once (so that the vision step
+  /// of the next frame starts from there); tethered points are pulled in by the next solve().
+  /// Does nothing for an unknown id.
+  /// @throws std::invalid_argument for a non-finite pose.
+  void set_grasp_pose(int id, const RigidMotion<Scalar>& pose) {
+    if (!pose.rotation.allFinite() || !pose.translation.allFinite())
+      throw std::invalid_argument("abcm::Garment::set_grasp_pose: non-finite pose");
+    auto& x = store_.positions();
+    for (auto& g : grasp_poses_)
+      if (g.id == id) {
+        if (g.settings.carry_length > Scalar(0)) carry(id, g.pose, pose, g.settings.carry_length);
+        g.pose = pose;
+      }
+    for (auto& c : solver_.template constraints<GraspConstraint<Scalar>>()) {
+      if (c.grasp_id != id) continue;
+      c.set_pose(pose.rotation, pose.translation);
+      if (c.slack == Scalar(0)) x.col(c.particle_index) = c.target;
+    }
+  }
+
+  /// Lets go of grasp `id` (its points are free again). Does nothing for an unknown id.
+  void release(int id) {
+    auto& cs = solver_.template constraints<GraspConstraint<Scalar>>();
+    cs.erase(std::remove_if(cs.begin(), cs.end(), [&](const auto& c) { return c.grasp_id == id; }),
+             cs.end());
+    grasp_poses_.erase(std::remove_if(grasp_poses_.begin(), grasp_poses_.end(),
+                                      [&](const auto& g) { return g.id == id; }),
+                       grasp_poses_.end());
+  }
+  /// True while grasp `id` holds points.
+  bool holds(int id) const {
+    for (const auto& g : grasp_poses_)
+      if (g.id == id) return true;
+    return false;
+  }
+  /// The particles grasp `id` holds (empty for an unknown id).
+  std::vector<Index> held_points(int id) const {
+    std::vector<Index> p;
+    for (const auto& c : solver_.template constraints<GraspConstraint<Scalar>>())
+      if (c.grasp_id == id) p.push_back(c.particle_index);
+    return p;
+  }
+  /// True when particle `i` is held by some grasp.
+  bool is_held(Index i) const {
+    for (const auto& c : solver_.template constraints<GraspConstraint<Scalar>>())
+      if (c.particle_index == i) return true;
+    return false;
+  }
+
   /// Largest violation of any constraint in the current state (0 = plausible).
   Scalar max_violation() const { return solver_.max_violation(store_.positions()); }
 
@@ -307,6 +424,9 @@ class Garment {
   /// @throws std::invalid_argument for parameters out of range (the model is then unchanged).
   void rebuild_constraints() {
     Solver s;
+    // grasps survive a rebuild
+    for (const auto& c : solver_.template constraints<GraspConstraint<Scalar>>())
+      s.add(c);
     for (const auto& o : openings_)
       add_abcm_constraints(s, store_, o.component, params_.abcm);
     add_skeleton_constraints(s, store_, skeleton_, params_.skeleton);
@@ -344,6 +464,46 @@ class Garment {
   }
 
  private:
+  struct GraspPose {
+    int id;
+    RigidMotion<Scalar> pose;
+    GraspSettings<Scalar> settings;
+  };
+  // GraspSettings::carry_length: the free points of the openings grasp `id` holds follow the
+  // gripper's motion from `from` to `to`, weighted by their distance to the held points.
+  void carry(int id, const RigidMotion<Scalar>& from, const RigidMotion<Scalar>& to,
+             Scalar length) {
+    const Eigen::Matrix<Scalar, 3, 3> R = to.rotation * from.rotation.transpose();
+    const Vec3<Scalar> t = to.translation - R * from.translation;
+    auto& x = store_.positions();
+    const auto& grasps = solver_.template constraints<GraspConstraint<Scalar>>();
+    for (const auto& o : openings_) {
+      const Index f = o.component.first, n = o.component.count;
+      bool holds_it = false;
+      for (const auto& c : grasps)
+        holds_it =
+            holds_it || (c.grasp_id == id && c.particle_index >= f && c.particle_index < f + n);
+      if (!holds_it) continue;
+      for (Index i = f; i < f + n; ++i) {
+        if (is_held(i) || !(store_.inverse_masses()[i] > Scalar(0))) continue;
+        Scalar d2 = std::numeric_limits<Scalar>::infinity();
+        for (const auto& c : grasps)
+          if (c.grasp_id == id)
+            d2 = std::min(d2, (x.col(i) - x.col(c.particle_index)).squaredNorm());
+        const Scalar w = std::exp(-d2 / (Scalar(2) * length * length));
+        x.col(i) += w * (R * x.col(i) + t - x.col(i));
+      }
+    }
+  }
+  static void check_grasp(const RigidMotion<Scalar>& pose, const GraspSettings<Scalar>& s) {
+    if (!pose.rotation.allFinite() || !pose.translation.allFinite())
+      throw std::invalid_argument("abcm::Garment: non-finite grasp pose");
+    if (!(s.slack >= Scalar(0)) || !(s.radius >= Scalar(0)) || !(s.reach >= Scalar(0)) ||
+        !(s.strength > Scalar(0) && s.strength <= Scalar(1)))
+      throw std::invalid_argument("abcm::Garment: bad grasp settings");
+  }
+  void add_grasp_constraint(const GraspConstraint<Scalar>& c) { solver_.add(c); }
+
   GarmentCategory category_;
   Index entry_;
   GarmentParameters<Scalar> params_;
@@ -352,7 +512,8 @@ class Garment {
   Skeleton skeleton_;
   std::vector<Attachment> attachments_;
   Solver solver_;
-  Points3<Scalar> reference_;  // positions after the last solve (for follow_openings())
+  Points3<Scalar> reference_;           // positions after the last solve (for follow_openings())
+  std::vector<GraspPose> grasp_poses_;  // the grasps made, with their last pose
 };
 
 /// Double-precision garment.

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The tracker with several cameras, per-point visibility, the foreign mask's edges and grasps,
+// on synthetic ray-cast clouds (synthetic.hpp).
+#include <abcm/perception.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "synthetic.hpp"
+
+namespace ap = abcm::perception;
+using abcm_test::circle;
+using abcm_test::rim_garment;
+
+namespace {
+
+using Xyz = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
+// The rim (inner edge of an annulus at depth c.z, 1.1 m table) as the camera at the origin sees it.
+Xyz rim_scene(const Eigen::Vector3d& c) {
+  return abcm_test::render({{c, Eigen::Vector3d::UnitZ(), 0.08, 0.16}}, 1.1, 640, 480)
+      .cast<double>();
+}
+
+Xyz nan_scene() {
+  Xyz xyz(3, 640 * 480);
+  xyz.setConstant(std::numeric_limits<double>::quiet_NaN());
+  return xyz;
+}
+
+}  // namespace
+
+TEST_CASE("tracker: two cameras fuse their edges; one blind camera alone cannot follow",
+          "[perception][tracker][cameras]") {
+  // camera 0 sees nothing (no depth), camera 1 (same pose) sees the moving rim
+  ap::TrackerSettings<double> s;
+  s.more_cameras.push_back(
+      ap::TrackerCamera<double>{s.intrinsics, s.camera_rotation, s.camera_translation, s.edges});
+  ap::Tracker<double> both(s);
+  REQUIRE(both.camera_count() == 2);
+  ap::Tracker<double> blind;  // camera 0 only
+  Eigen::Vector3d c(0.0, 0.0, 1.0);
+  auto g2 = rim_garment(0.08, c), g1 = rim_garment(0.08, c);
+  const Xyz dark = nan_scene();
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud dark_cloud = Cloud::from_packed(dark, 640, 480);
+  for (int f = 0; f < 12; ++f) {
+    c += Eigen::Vector3d(0.005, 0.0, 0.0);
+    const Xyz lit = rim_scene(c);
+    const Cloud lit_cloud = Cloud::from_packed(lit, 640, 480);
+    const ap::CameraFrame<Cloud> frames[2] = {{&dark_cloud, nullptr}, {&lit_cloud, nullptr}};
+    const auto& d = both.track(g2, frames, 2);
+    CHECK(d.cameras == 2);
+    CHECK(d.openings[0].edge_points >= 100);
+    blind.track(g1, dark_cloud);
+  }
+  const auto truth = circle(128, 0.08, c);
+  CHECK(ap::boundary_error(g2.opening_points(0), truth) < 0.004);
+  CHECK(ap::boundary_error(g1.opening_points(0), truth) > 0.05);  // never moved
+  // a frame count other than the camera count is a usage error
+  const ap::CameraFrame<Cloud> one[1] = {{&dark_cloud, nullptr}};
+  CHECK_THROWS_AS(both.track(g2, one, 1), std::invalid_argument);
+  CHECK_THROWS_AS(both.track(g2, dark_cloud), std::invalid_argument);
+}
+
+TEST_CASE("tracker: each model point is visible, hidden, in free space or unknown",
+          "[perception][tracker][visibility]") {
+  // a disc 1 m away fills the middle of the image; the table is 1.1 m away
+  const Xyz xyz =
+      abcm_test::render({{Eigen::Vector3d(0, 0, 1.0), Eigen::Vector3d::UnitZ(), 0.0, 0.2}}, 1.1,
+                        640, 480)
+          .cast<double>();
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud cloud = Cloud::from_packed(xyz, 640, 480);
+  auto run = [&](double z) {
+    auto g = rim_garment(0.05, Eigen::Vector3d(0, 0, z));
+    ap::TrackerSettings<double> s;
+    s.use_icp = s.use_voronoi = false;  // only the classification
+    s.free_space_margin = 0;
+    ap::Tracker<double> t(s);
+    t.track(g, cloud);
+    return t.visibility(0);
+  };
+  const auto all = [](const std::vector<ap::PointVisibility>& v, ap::PointVisibility e) {
+    for (auto x : v)
+      if (x != e) return false;
+    return !v.empty();
+  };
+  CHECK(all(run(1.0), ap::PointVisibility::Visible));
+  CHECK(all(run(1.05), ap::PointVisibility::Hidden));   // behind the disc
+  CHECK(all(run(0.9), ap::PointVisibility::Free));      // the camera sees the disc through it
+  CHECK(all(run(-1.0), ap::PointVisibility::Unknown));  // behind the camera
+}
+
+TEST_CASE("tracker: edges on the foreign mask (a hand) do not pull the model",
+          "[perception][tracker][mask]") {
+  const Eigen::Vector3d c(0.0, 0.0, 1.0), moved = c + Eigen::Vector3d(0.01, 0.0, 0.0);
+  const Xyz xyz = rim_scene(moved);
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud cloud = Cloud::from_packed(xyz, 640, 480);
+  // everything the camera sees is "hand" (but nothing is in front of the rim: no occlusion)
+  std::vector<std::uint8_t> mask(640 * 480, 1);
+  auto g_masked = rim_garment(0.08, c), g_free = rim_garment(0.08, c);
+  ap::Tracker<double> t1, t2;
+  const auto& d = t1.track(g_masked, cloud, mask.data());
+  CHECK_FALSE(d.openings[0].occluded);
+  CHECK(d.openings[0].edge_points == 0);
+  CHECK(t2.track(g_free, cloud).openings[0].edge_points >= 100);
+  ap::TrackerSettings<double> s;
+  s.foreign_edge_margin = -1;  // off: the mask's edges count
+  ap::Tracker<double> t3(s);
+  auto g3 = rim_garment(0.08, c);
+  CHECK(t3.track(g3, cloud, mask.data()).openings[0].edge_points >= 100);
+}
+
+TEST_CASE("tracker: a grasped opening follows the gripper where the camera sees nothing",
+          "[perception][tracker][grasp]") {
+  Eigen::Vector3d c(0.0, 0.0, 1.0);
+  auto g = rim_garment(0.08, c);
+  const Eigen::Vector3d tool = g.opening_points(0).col(0);
+  abcm::RigidMotion<double> pose{Eigen::Matrix3d::Identity(), tool};
+  REQUIRE(!g.grasp_near(0, tool, pose).empty());
+  ap::Tracker<double> tracker;
+  const Xyz dark = nan_scene();
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(dark, 640, 480);
+  for (int f = 0; f < 10; ++f) {
+    pose.translation += Eigen::Vector3d(0.0, 0.004, -0.004);
+    g.set_grasp_pose(0, pose);
+    const auto& d = tracker.track(g, cloud);
+    CHECK(d.openings[0].held_points >= 1);
+  }
+  CHECK((g.opening_points(0).col(0) - pose.translation).norm() < 1e-3);
+  CHECK(g.opening_center(0).z() < c.z() - 0.01);  // the opening came along
+  CHECK(g.store().positions().allFinite());
+}

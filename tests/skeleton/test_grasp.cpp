@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Grasps of a Garment: points held by a gripper whose pose is given per frame
+// (Garment::grasp(), grasp_near(), set_grasp_pose(), release()).
+#include <abcm/abcm.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+using abcm::GarmentCategory;
+using abcm::Index;
+using abcm::Vec3;
+
+template <class S>
+abcm::RigidMotion<S> pose(S yaw, const Vec3<S>& t) {
+  abcm::RigidMotion<S> m;
+  m.rotation = Eigen::AngleAxis<S>(yaw, Vec3<S>::UnitZ()).toRotationMatrix();
+  m.translation = t;
+  return m;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("a grasp holds the rim where the gripper takes it, and the opening follows",
+                   "[garment][grasp]", float, double) {
+  using S = TestType;
+  auto g = abcm::make_garment<S>(GarmentCategory::Pants);
+  const Index w = g.entry_index();
+  const Index first = g.entry().component.first;
+  const Vec3<S> grip = g.store().positions().col(first);  // a rim point of the waist
+  const auto p0 = pose<S>(S(0), grip);
+  abcm::GraspSettings<S> settings;
+  settings.radius = S(0.012);
+  const std::vector<Index> held = g.grasp_near(7, grip, p0, settings);
+  REQUIRE(!held.empty());
+  CHECK(g.holds(7));
+  CHECK(g.held_points(7) == held);
+  for (Index i : held)
+    CHECK((g.store().positions().col(i) - grip).norm() <= settings.radius + S(1e-6));
+
+  // lift the gripper 10 cm and turn it: the held points follow exactly, the waist follows
+  const Vec3<S> before = g.opening_center(w);
+  const auto p1 = pose<S>(S(0.3), Vec3<S>(grip + Vec3<S>(S(0), S(0), S(0.1))));
+  std::vector<Vec3<S>> targets;
+  for (Index i : held)
+    targets.push_back(p1.rotation * (g.store().positions().col(i) - grip) + p1.translation);
+  g.set_grasp_pose(7, p1);
+  for (std::size_t k = 0; k < held.size(); ++k)
+    CHECK((g.store().positions().col(held[k]) - targets[k]).norm() < S(1e-5));
+  abcm::SolverSettings<S> ss;
+  ss.iterations = 30;
+  for (int f = 0; f < 10; ++f)
+    g.solve(ss);
+  for (std::size_t k = 0; k < held.size(); ++k)
+    CHECK((g.store().positions().col(held[k]) - targets[k]).norm() < S(2e-3));
+  CHECK(double(g.opening_center(w).z() - before.z()) > 0.02);
+  CHECK(g.store().positions().allFinite());
+
+  // grasps survive a rebuild of the constraints; release frees the points
+  g.rebuild_constraints();
+  CHECK(g.held_points(7) == held);
+  g.release(7);
+  CHECK(!g.holds(7));
+  CHECK(g.held_points(7).empty());
+  for (Index i : held)
+    CHECK(!g.is_held(i));
+}
+
+TEST_CASE("a grasp beside the rim tethers the nearest rim point; one off the garment holds nothing",
+          "[garment][grasp]") {
+  auto g = abcm::make_garment<double>(GarmentCategory::Pants);
+  const Index first = g.entry().component.first;
+  const Vec3<double> rim = g.store().positions().col(first);
+  const Vec3<double> inside = rim + Vec3<double>(0.0, 0.0, 0.04);  // 4 cm from the rim
+  abcm::GraspSettings<double> s;
+  const auto held = g.grasp_near(1, inside, pose(0.0, inside), s);
+  REQUIRE(held.size() == 1);
+  CHECK(held[0] == first);
+  // the gripper rises 20 cm: the tethered point comes within its 4 cm of the tool point
+  const Vec3<double> up = inside + Vec3<double>(0.0, 0.0, 0.2);
+  g.set_grasp_pose(1, pose(0.0, up));
+  abcm::SolverSettings<double> ss;
+  ss.iterations = 30;
+  for (int f = 0; f < 10; ++f)
+    g.solve(ss);
+  CHECK((g.store().positions().col(first) - up).norm() <= 0.04 + 2e-3);
+
+  const Vec3<double> far(5.0, 5.0, 5.0);
+  CHECK(g.grasp_near(2, far, pose(0.0, far), s).empty());
+  CHECK(!g.holds(2));
+}
+
+TEST_CASE("grasps reject bad input", "[garment][grasp]") {
+  auto g = abcm::make_garment<double>(GarmentCategory::Pants);
+  const auto p = pose(0.0, Vec3<double>(Vec3<double>::Zero()));
+  CHECK_THROWS_AS(g.grasp(0, {-1}, p), std::invalid_argument);
+  CHECK_THROWS_AS(g.grasp(0, {g.store().size()}, p), std::invalid_argument);
+  auto bad = p;
+  bad.translation.x() = std::nan("");
+  CHECK_THROWS_AS(g.grasp(0, {0}, bad), std::invalid_argument);
+  CHECK_THROWS_AS(g.set_grasp_pose(0, bad), std::invalid_argument);
+  abcm::GraspSettings<double> s;
+  s.strength = 0;
+  CHECK_THROWS_AS(g.grasp(0, {0}, p, s), std::invalid_argument);
+  CHECK_THROWS_AS(g.grasp_near(0, Vec3<double>::Constant(std::nan("")), p), std::invalid_argument);
+  g.set_grasp_pose(42, p);  // unknown grasp: nothing happens
+  g.release(42);
+  CHECK(g.store().positions().allFinite());
+}
