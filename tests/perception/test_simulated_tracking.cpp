@@ -11,13 +11,18 @@ namespace {
 
 // Runs `scenario` and returns the mean |S - S_true| of every opening (the summary has the
 // per-opening boundary errors and edge coverages).
+// The regression runs keep the hand out of the images (`--no-hand`: the bounds below were
+// set that way); `show_hand` and `grasp` give the runs with the hand rendered.
 std::vector<double> run(const std::string& scenario, int frames, std::uint64_t seed,
-                        abcm::cli::TrackSummary& summary, double occlusion = 0.0) {
+                        abcm::cli::TrackSummary& summary, double occlusion = 0.0,
+                        bool show_hand = false, const std::string& grasp = "unknown") {
   abcm::cli::TrackOptions opt;
   opt.scenario = scenario;
   opt.frames = frames;
   opt.seed = seed;
   opt.occlusion = occlusion;
+  opt.show_hand = show_hand;
+  opt.grasp = grasp;
   std::vector<abcm::cli::FrameMetrics> metrics;
   summary = abcm::cli::run_tracking(opt, metrics);
   std::vector<double> s_error(metrics.front().openings.size(), 0.0);
@@ -112,4 +117,20 @@ TEST_CASE("simulated tracking: pants lying still recover from 30 % occluded fram
   INFO("mean " << s.error_mean << " mm, recovery " << s.recovery_frames_max << " frames");
   CHECK(s.error_mean < 6.0);
   CHECK(s.recovery_frames_max <= 5);
+}
+
+TEST_CASE("simulated tracking: lift with the hand rendered and its pose known keeps the legs",
+          "[perception][simulated]") {
+  abcm::cli::TrackSummary s;
+  const auto s_error = run("lift", 120, 1, s, 0.0, true, "known");
+  REQUIRE(s_error.size() == 3);
+  const auto& err = s.opening_error_mean;
+  INFO("waist " << err[0] << " mm, legs " << err[1] << " / " << err[2] << " mm; mean "
+                << s.error_mean << " mm");
+  // the legs lie still beside the hand and stay tracked; the lifted waist is the known miss
+  // (docs/tracking.md)
+  CHECK(err[1] < 7.0);
+  CHECK(err[2] < 7.0);
+  CHECK(s.error_mean < 30.0);
+  CHECK(s.error_max < 200.0);
 }
