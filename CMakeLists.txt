@@ -12,6 +12,7 @@ option(ABCM_BUILD_TESTS "Build the abcm unit and integration tests" ${ABCM_IS_TO
 option(ABCM_BUILD_BENCHMARKS "Build the abcm Google Benchmark micro-benchmarks" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BUILD_EXAMPLES "Build the abcm examples and the abcm command-line tool" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. libpcl-dev)" OFF)
+option(ABCM_BUILD_FUZZERS "Build the libFuzzer targets of the readers (clang; fuzz/, docs/reliability.md)" OFF)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
 
 if(ABCM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -77,7 +78,7 @@ endif()
 # ---------------------------------------------------------------------------
 # Project-internal targets.
 # ---------------------------------------------------------------------------
-if(ABCM_BUILD_TESTS OR ABCM_BUILD_BENCHMARKS OR ABCM_BUILD_EXAMPLES)
+if(ABCM_BUILD_TESTS OR ABCM_BUILD_BENCHMARKS OR ABCM_BUILD_EXAMPLES OR ABCM_BUILD_FUZZERS)
   include(abcmWarnings)
 endif()
 if(ABCM_BUILD_TESTS)
@@ -89,4 +90,7 @@ if(ABCM_BUILD_BENCHMARKS)
 endif()
 if(ABCM_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(ABCM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -18,3 +18,12 @@ foreach(_src IN LISTS _examples)
                                                  abcm::perception abcm::init abcm::robot)
   abcm_set_warnings(example_${_name})
 endforeach()
+
+# CLI tests (label cli): bad inputs and options of every subcommand (tests/cli).
+if(ABCM_BUILD_TESTS)
+  foreach(_cmd main convert init sim track dress demo)
+    add_test(NAME cli:${_cmd}_bad_input
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/cli_bad_input.sh $<TARGET_FILE:abcm_cli> ${_cmd})
+    set_tests_properties(cli:${_cmd}_bad_input PROPERTIES LABELS cli TIMEOUT 120)
+  endforeach()
+endif()

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,29 @@ const char* to_number(const std::string& text, T& v) {
   }
 }
 }  // namespace detail
+
+/// @brief The exit code of an error that ends a subcommand: 2 for a UsageError (the command
+/// line is wrong), 1 for anything else (the data are: a missing, unreadable or malformed
+/// input, a failed write, a failed computation).
+inline int exit_code(const std::exception& e) {
+  return dynamic_cast<const UsageError*>(&e) ? 2 : 1;
+}
+
+/// @brief Throws UsageError(message) unless `ok`: an option value out of range.
+inline void require(bool ok, const std::string& message) {
+  if (!ok) throw UsageError(message);
+}
+
+/// @brief Throws UsageError naming `option` and the allowed values unless `value` is one.
+inline void require_one_of(const std::string& option, const std::string& value,
+                           const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) {
+    if (a == value) return;
+    list += (list.empty() ? "" : ", ") + a;
+  }
+  throw UsageError(option + ": unknown value '" + value + "' (" + list + ")");
+}
 
 /// @brief The value `text` of option `name` as a number of type T: the whole text must be
 /// an integer (integral T, in range; no sign for unsigned T) or a finite decimal number.

@@ -44,9 +44,9 @@ abcm::io::PointCloudf cloud_from_depth(const std::string& path, const std::vecto
   if (!color_path.empty()) {
     const abcm::io::Image8 rgb = abcm::io::read_png8(color_path, 3);
     if (rgb.width != c.width || rgb.height != c.height)
-      throw std::invalid_argument("--color: " + color_path + " is " + std::to_string(rgb.width) +
-                                  " x " + std::to_string(rgb.height) + ", the depth image " +
-                                  std::to_string(c.width) + " x " + std::to_string(c.height));
+      throw std::runtime_error("--color: " + color_path + " is " + std::to_string(rgb.width) +
+                               " x " + std::to_string(rgb.height) + ", the depth image " +
+                               std::to_string(c.width) + " x " + std::to_string(c.height));
     for (abcm::Index i = 0; i < c.size(); ++i)
       for (int ch = 0; ch < 3; ++ch)
         c.rgba[std::size_t(4 * i + ch)] = rgb.data[std::size_t(3 * i + ch)];
@@ -63,16 +63,21 @@ int run_convert(const std::vector<std::string>& args) {
   parser.value("--encoding", encoding).value("--color", color);
   parser.value("--depth-unit", unit).value("--intrinsics", intrinsics).positional(files);
   if (!parser.parse(args)) return 0;
-  if (!(unit > 0)) throw std::invalid_argument("--depth-unit must be positive");
-  if (parser.given("--intrinsics") &&
-      (intrinsics.size() != 4 || !(intrinsics[0] > 0 && intrinsics[1] > 0)))
-    throw std::invalid_argument("--intrinsics needs fx,fy,cx,cy with positive focal lengths");
+  abcm::cli::require(unit > 0, "--depth-unit must be positive");
+  abcm::cli::require(!parser.given("--intrinsics") ||
+                         (intrinsics.size() == 4 && intrinsics[0] > 0 && intrinsics[1] > 0),
+                     "--intrinsics needs fx,fy,cx,cy with positive focal lengths");
+  abcm::cli::require_one_of("--encoding", encoding, {"ascii", "binary", "binary_compressed"});
   if (files.size() != 2) {
     std::fprintf(stderr, "%s", kConvertUsage);
     return 2;
   }
   const std::string& in = files[0];
   const std::string& out = files[1];
+  abcm::cli::require(ends_with(out, ".pcd") || ends_with(out, ".ply"),
+                     out + ": unknown output type (.pcd or .ply)");
+  abcm::cli::require(!ends_with(out, ".ply") || encoding != "binary_compressed",
+                     "--encoding for PLY: ascii or binary");
 
   // Read.
   abcm::io::PointCloudf cloud;
@@ -84,11 +89,10 @@ int run_convert(const std::vector<std::string>& args) {
     mesh = abcm::io::read_ply<float>(in);
     is_mesh = true;
   } else if (ends_with(in, ".png")) {
-    if (intrinsics.empty())
-      throw std::invalid_argument("a depth PNG needs --intrinsics fx,fy,cx,cy");
+    abcm::cli::require(!intrinsics.empty(), "a depth PNG needs --intrinsics fx,fy,cx,cy");
     cloud = cloud_from_depth(in, intrinsics, color, unit);
   } else {
-    throw std::invalid_argument(in + ": unknown input type (.pcd, .ply or .png)");
+    throw abcm::cli::UsageError(in + ": unknown input type (.pcd, .ply or .png)");
   }
   if (is_mesh)
     std::printf("read %s: %ld vertices, %zu triangles%s\n", in.c_str(), long(mesh.vertex_count()),
@@ -111,7 +115,7 @@ int run_convert(const std::vector<std::string>& args) {
     } else if (encoding == "binary_compressed") {
       enc = abcm::io::PcdEncoding::binary_compressed;
     } else if (encoding != "binary") {
-      throw std::invalid_argument("--encoding for PCD: ascii, binary or binary_compressed");
+      throw abcm::cli::UsageError("--encoding for PCD: ascii, binary or binary_compressed");
     }
     abcm::io::write_pcd(out, cloud, enc);
     std::printf("wrote %s: PCD %s, %ld x %ld\n", out.c_str(), encoding.c_str(), long(cloud.width),
@@ -121,7 +125,7 @@ int run_convert(const std::vector<std::string>& args) {
     if (encoding == "ascii") {
       opt.format = abcm::io::PlyFormat::ascii;
     } else if (encoding != "binary") {
-      throw std::invalid_argument("--encoding for PLY: ascii or binary");
+      throw abcm::cli::UsageError("--encoding for PLY: ascii or binary");
     }
     if (!is_mesh) mesh = abcm::io::points_of(cloud);
     abcm::io::write_ply(out, mesh, opt);
@@ -129,7 +133,7 @@ int run_convert(const std::vector<std::string>& args) {
                 opt.format == abcm::io::PlyFormat::ascii ? "ascii" : "binary_little_endian",
                 long(mesh.vertex_count()), mesh.triangles.size());
   } else {
-    throw std::invalid_argument(out + ": unknown output type (.pcd or .ply)");
+    throw abcm::cli::UsageError(out + ": unknown output type (.pcd or .ply)");
   }
   return 0;
 }

@@ -76,6 +76,7 @@ int run_demo(const std::vector<std::string>& args) {
                               "usage: abcm demo [--out DIR] [--frames N] [--seed S]\n");
   parser.value("--out", out_dir).value("--frames", opt.frames).value("--seed", opt.seed);
   if (!parser.parse(args)) return 0;
+  abcm::cli::require(opt.frames >= 1, "--frames must be >= 1");
   try {
     std::filesystem::create_directories(out_dir);
     std::printf("abcm demo: tracking the openings of pants through 'lift' (seed %llu, %d frames)\n",

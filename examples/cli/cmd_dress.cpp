@@ -184,7 +184,7 @@ int run_dress(const std::vector<std::string>& args) {
   parser.value("--seed", opt.seed).value("--frames", opt.frames).value("--out", opt.out_dir);
   parser.flag("--no-slip", opt.slip, false);
   if (!parser.parse(args)) return 0;
-  if (opt.frames < 1) throw std::invalid_argument("--frames must be >= 1");
+  abcm::cli::require(opt.frames >= 1, "--frames must be >= 1");
   std::filesystem::create_directories(opt.out_dir);
   abcm::robot::DressingTask<double> task(3);
   const auto arms = abcm::robot::DualArm<double>::side_by_side();

@@ -39,9 +39,10 @@ int run_init(const std::vector<std::string>& args) {
   parser.value("--color", color_path).value("--depth", depth_path).value("--intrinsics", K);
   parser.value("--size", size).value("--out", out_path);
   if (!parser.parse(args)) return 0;
-  if (color_path.empty()) throw std::invalid_argument("--color is required");
-  if (!depth_path.empty() && K.size() != 4)
-    throw std::invalid_argument("--depth needs --intrinsics fx,fy,cx,cy");
+  abcm::cli::require(!color_path.empty(), "--color is required");
+  abcm::cli::require(depth_path.empty() || (K.size() == 4 && K[0] > 0 && K[1] > 0),
+                     "--depth needs --intrinsics fx,fy,cx,cy with positive focal lengths");
+  abcm::cli::require_one_of("--size", size, {"child", "adult", "all"});
   const auto image = abcm::io::read_png8(color_path, 3);
   const int W = int(image.width), H = int(image.height);
 
@@ -60,7 +61,7 @@ int run_init(const std::vector<std::string>& args) {
   if (!depth_path.empty()) {
     const auto depth = abcm::io::read_depth_png<double>(depth_path);
     if (depth.cols() != W || depth.rows() != H)
-      throw std::invalid_argument("depth and colour images differ in size (not registered)");
+      throw std::runtime_error("depth and colour images differ in size (not registered)");
     // table plane: fitted to the points the colour segmentation calls background
     const auto colour_mask = abcm::init::segment_by_colour(W, H, image.data);
     std::vector<Eigen::Vector3d> bg;

@@ -46,22 +46,25 @@ int run_sim(const std::vector<std::string>& args) {
     parser.flag("--no-noise", opt.noise.enabled, false).flag("--slip", opt.slip, true);
     parser.value("--slip-frame", opt.slip_frame).flag("--crossing-arm", opt.crossing_arm, true);
     if (!parser.parse(args)) return 0;
-    if (garment.empty() || scenario.empty() || out.empty())
-      throw std::invalid_argument("--garment, --scenario and --out are required");
-    if (frames < 1) throw std::invalid_argument("--frames must be >= 1");
+    abcm::cli::require(!garment.empty() && !scenario.empty() && !out.empty(),
+                       "--garment, --scenario and --out are required");
+    abcm::cli::require(frames >= 1, "--frames must be >= 1");
+    abcm::cli::require_one_of("--garment", garment, abcm::sim::garment_categories());
+    abcm::cli::require_one_of("--scenario", scenario, abcm::sim::scenario_names());
+    abcm::cli::require_one_of("--size", size, {"child", "adult"});
     if (background == "black")
       opt.background = abcm::sim::Background::Black;
     else if (background == "multicolor")
       opt.background = abcm::sim::Background::Multicolor;
     else
-      throw std::invalid_argument("--background must be black or multicolor");
+      throw abcm::cli::UsageError("--background must be black or multicolor");
     abcm::io::PcdEncoding encoding = abcm::io::PcdEncoding::binary;
     if (pcd == "ascii")
       encoding = abcm::io::PcdEncoding::ascii;
     else if (pcd == "binary_compressed")
       encoding = abcm::io::PcdEncoding::binary_compressed;
     else if (pcd != "binary")
-      throw std::invalid_argument("--pcd must be ascii, binary or binary_compressed");
+      throw abcm::cli::UsageError("--pcd must be ascii, binary or binary_compressed");
     opt.size = size;
 
     abcm::sim::Scenario<double> sim(garment, scenario, seed, opt);
@@ -107,7 +110,7 @@ int run_sim(const std::vector<std::string>& args) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abcm sim: %s\n", e.what());
     if (garment.empty() || scenario.empty() || out.empty()) std::fputs(kSimUsage, stdout);
-    return 2;
+    return abcm::cli::exit_code(e);
   }
 }
 

@@ -37,7 +37,7 @@ int track_clouds(const std::string& dir, const std::string& model_path, const st
   const Json model = abcm::io::read_json(model_path);
   abcm::GarmentGeometry<double> g;
   const auto cat = abcm::garment_category_from_name(model.at("category").as_string());
-  if (!cat) throw std::invalid_argument("model.json: unknown category");
+  if (!cat) throw model.at("category").error("unknown garment category");
   g.category = *cat;
   g.entry = model.contains("entry") ? abcm::Index(model.at("entry").as_int()) : 0;
   g.center = abcm::io::json_to_matrix<double>(model.at("center"), 3, 1);
@@ -110,15 +110,18 @@ int run_track(const std::vector<std::string>& args) {
   if (!parser.parse(args)) return 0;
   try {
     if (!clouds.empty() || !model.empty()) {
-      if (clouds.empty() || model.empty())
-        throw std::invalid_argument("--clouds and --model go together");
+      abcm::cli::require(!clouds.empty() && !model.empty(), "--clouds and --model go together");
       return track_clouds(clouds, model, out);
     }
-    if (!parser.given("--garment") || !parser.given("--scenario"))
-      throw std::invalid_argument("--garment and --scenario are required");
-    if (opt.frames < 1 || opt.points < 3 || !(opt.occlusion >= 0 && opt.occlusion < 1))
-      throw std::invalid_argument("--frames >= 1, --points >= 3, --occlusion in [0, 1)");
-    abcm::cli::garment_parameters(opt.config);  // validates --config early
+    abcm::cli::require(parser.given("--garment") && parser.given("--scenario"),
+                       "--garment and --scenario are required");
+    abcm::cli::require(
+        opt.frames >= 1 && opt.points >= 3 && opt.occlusion >= 0 && opt.occlusion < 1,
+        "--frames >= 1, --points >= 3, --occlusion in [0, 1)");
+    abcm::cli::require_one_of("--garment", opt.category, abcm::sim::garment_categories());
+    abcm::cli::require_one_of("--scenario", opt.scenario, abcm::sim::scenario_names());
+    (void)abcm::cli::camera_from_name(opt.camera);  // validates --camera early
+    abcm::cli::garment_parameters(opt.config);      // validates --config early
     std::vector<abcm::cli::FrameMetrics> metrics;
     std::vector<std::string> names;
     const auto summary = abcm::cli::run_tracking(
@@ -156,7 +159,7 @@ int run_track(const std::vector<std::string>& args) {
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abcm track: %s\n", e.what());
-    return 1;
+    return abcm::cli::exit_code(e);
   }
 }
 

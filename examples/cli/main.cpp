@@ -32,10 +32,10 @@ int main(int argc, char** argv) {
   }
   try {
     return it->second.run(std::vector<std::string>(argv + 2, argv + argc));
-  } catch (const abcm::cli::UsageError& e) {
-    std::cerr << "abcm " << name << ": " << e.what() << "\n";
+  } catch (const abcm::cli::UsageError& e) {  // the command line is wrong
+    std::cerr << "abcm " << name << ": " << e.what() << " (see abcm " << name << " --help)\n";
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // the data are: inputs, outputs, computation
     std::cerr << "abcm " << name << ": error: " << e.what() << "\n";
     return 1;
   }

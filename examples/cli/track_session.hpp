@@ -18,14 +18,16 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
+
 namespace abcm::cli {
 
 /// @brief The simulated sensor named `name` ("oblique" or "overhead").
-/// @throws std::invalid_argument for another name.
+/// @throws UsageError for another name.
 inline sim::Camera<double> camera_from_name(const std::string& name) {
   if (name == "oblique") return sim::Camera<double>::kinect_oblique();
   if (name == "overhead") return sim::Camera<double>::kinect_above_table();
-  throw std::invalid_argument("unknown camera '" + name + "' (oblique, overhead)");
+  throw UsageError("unknown camera '" + name + "' (oblique, overhead)");
 }
 
 /// Options of one simulated tracking run.
@@ -72,9 +74,9 @@ inline GarmentParameters<double> garment_parameters(const std::string& config) {
     p.abcm = AbcmParameters<double>::without_entanglement_constraints();
     p.abcm.stretch_tolerance = 0.5;
   } else {
-    throw std::invalid_argument("unknown --config '" + config +
-                                "' (constrained, unconstrained, no-entanglement, stretch, "
-                                "stretch-no-entanglement)");
+    throw UsageError("unknown --config '" + config +
+                     "' (constrained, unconstrained, no-entanglement, stretch, "
+                     "stretch-no-entanglement)");
   }
   return p;
 }

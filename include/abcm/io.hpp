@@ -8,6 +8,7 @@
 
 #include "io/error.hpp"
 #include "io/json.hpp"
+#include "io/limits.hpp"
 #include "io/pcd.hpp"
 #include "io/ply.hpp"
 #include "io/png.hpp"

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "png_chunks.hpp"
+
 using abcm::Index;
 using abcm::io::Image;
 using abcm::io::Image16;
@@ -28,7 +30,11 @@ using abcm::io::IoError;
 
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
+using abcm::test::add_chunk;
+using abcm::test::Bytes;
+using abcm::test::ihdr_body;
+using abcm::test::put32;
+using abcm::test::zlib_compress;
 
 std::string temp_path(const std::string& name) {
   static const std::string tag = std::to_string(std::random_device{}());
@@ -51,32 +57,6 @@ std::string data_dir(const std::string& sub) {
 // interlaces with Adam7, applies one chosen filter type to every row and
 // wraps the result in chunks (with correct or deliberately wrong CRCs).
 // ---------------------------------------------------------------------------
-void put32(Bytes& b, std::uint32_t v) {
-  for (int s = 24; s >= 0; s -= 8)
-    b.push_back(std::uint8_t(v >> s));
-}
-
-void add_chunk(Bytes& png, const std::string& type, const Bytes& body, bool good_crc = true) {
-  put32(png, std::uint32_t(body.size()));
-  Bytes tb(type.begin(), type.end());
-  tb.insert(tb.end(), body.begin(), body.end());
-  png.insert(png.end(), tb.begin(), tb.end());
-  std::uint32_t crc = std::uint32_t(crc32(0, tb.data(), uInt(tb.size())));
-  put32(png, good_crc ? crc : crc ^ 1u);
-}
-
-Bytes ihdr_body(std::uint32_t w, std::uint32_t h, int bit_depth, int color_type, int interlace) {
-  Bytes b;
-  put32(b, w);
-  put32(b, h);
-  b.push_back(std::uint8_t(bit_depth));
-  b.push_back(std::uint8_t(color_type));
-  b.push_back(0);
-  b.push_back(0);
-  b.push_back(std::uint8_t(interlace));
-  return b;
-}
-
 int channels_of(int color_type) {
   return color_type == 2 ? 3 : color_type == 4 ? 2 : color_type == 6 ? 4 : 1;
 }
@@ -125,14 +105,6 @@ Bytes scanlines(int w, int h, int bit_depth, int channels, int filter,
     prev = row;
   }
   return out;
-}
-
-Bytes zlib_compress(const Bytes& raw) {
-  uLongf n = compressBound(uLong(raw.size()));
-  Bytes z(n);
-  REQUIRE(compress(z.data(), &n, raw.data(), uLong(raw.size())) == Z_OK);
-  z.resize(n);
-  return z;
 }
 
 struct PngSpec {
@@ -435,9 +407,9 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
   expect(with_chunks({{"IHDR", ihdr_body(0, 5, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "invalid PNG size 0 x 5");
   expect(with_chunks({{"IHDR", ihdr_body(100000, 100000, 16, 6, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "too large");
-  // A size that needs 768 MB of scanlines, with a few bytes of data: refused before allocating.
-  expect(with_chunks({{"IHDR", ihdr_body(16000, 16000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
+         "exceeds the limit 67108864 (ReadLimits::max_pixels)");
+  // A size that needs 192 MB of scanlines, with a few bytes of data: refused before allocating.
+  expect(with_chunks({{"IHDR", ihdr_body(8000, 8000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "compressed bytes cannot hold");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 2, 2)}, {"IDAT", idat}, {"IEND", {}}}),
          "interlace method 2");
@@ -451,9 +423,9 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
       with_chunks({{"IHDR", ihdr}, {"IDAT", idat}, {"tEXt", {'a'}}, {"IDAT", idat}, {"IEND", {}}}),
       "not consecutive");
   expect(with_chunks({{"IHDR", ihdr_body(6, 6, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "has 95 bytes after decompression, expected 114");
+         "truncated PNG image data (the zlib stream ends after 95 bytes)");
   expect(with_chunks({{"IHDR", ihdr_body(6, 4, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "longer than 76 bytes");
+         "PNG image data is longer than the image");
   expect(with_chunks({{"IHDR", ihdr}, {"IDAT", Bytes(idat.begin(), idat.end() - 6)}, {"IEND", {}}}),
          "truncated PNG image data");
   {
@@ -475,7 +447,7 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
     expect(with_chunks({{"IHDR", pal_ihdr}, {"IDAT", pal_idat}, {"IEND", {}}}), "without PLTE");
     expect(
         with_chunks({{"IHDR", pal_ihdr}, {"PLTE", Bytes(6, 9)}, {"IDAT", pal_idat}, {"IEND", {}}}),
-        "palette index 2 out of range (palette has 2 entries)");
+        "palette index 2 at pixel (1, 0) out of range (palette has 2 entries)");
     expect(
         with_chunks({{"IHDR", pal_ihdr}, {"PLTE", Bytes(7, 9)}, {"IDAT", pal_idat}, {"IEND", {}}}),
         "invalid PLTE chunk length 7");
@@ -944,14 +916,19 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     put_le(b, 4, 4);
     put_le(b, 0, 4);
     b.insert(b.end(), {0, 0, 0, 0});
-    expect(b, "uncompressed size 0 is not points * point size");
+    expect(b, "POINTS 268435456 exceeds the limit 16777216 (ReadLimits::max_points)");
+    Bytes d = text_bytes(fields + "WIDTH 4096\nHEIGHT 4096\nDATA binary_compressed\n");
+    put_le(d, 4, 4);
+    put_le(d, 0, 4);
+    d.insert(d.end(), {0, 0, 0, 0});
+    expect(d, "uncompressed size 0 is not points * point size");
     Bytes c = text_bytes(fields + "WIDTH 1000\nHEIGHT 1000\nDATA binary_compressed\n");
     put_le(c, 4, 4);
     put_le(c, 12000000, 4);
     c.insert(c.end(), {0, 0, 0, 0});
     expect(c, "4 bytes of LZF data cannot hold 12000000 bytes");
-    expect_text(fields + "WIDTH 16777216\nHEIGHT 16\nDATA binary\n", "binary data has 0 bytes");
-    expect_text(fields + "WIDTH 16777216\nHEIGHT 16\nDATA ascii\n0 0 0\n", "too few for 268435456");
+    expect_text(fields + "WIDTH 4096\nHEIGHT 4096\nDATA binary\n", "binary data has 0 bytes");
+    expect_text(fields + "WIDTH 4096\nHEIGHT 4096\nDATA ascii\n0 0 0\n", "too few for 16777216");
   }
   CHECK_THROWS_WITH(abcm::io::read_pcd<float>("/nonexistent/c.pcd"),
                     Catch::Contains("cannot open"));

@@ -5,6 +5,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -44,48 +46,71 @@ class IoError : public std::runtime_error {
 
 namespace detail {
 
-/// Files larger than this are refused by the readers (a guard against garbage sizes).
+/// Files larger than this are refused by the readers whatever their limits say.
 constexpr std::uint64_t max_file_bytes() {
   return std::uint64_t(1) << 32;
 }
 
 /// @brief Reads a whole file into a byte container (std::vector<std::uint8_t> or std::string).
-/// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
+/// @param max_bytes largest file accepted (ReadLimits::max_bytes), checked before allocating.
+/// @throws IoError if it cannot be opened or read, or is larger than max_bytes.
 template <class Bytes>
-Bytes read_file_as(const std::string& path) {
+Bytes read_file_as(const std::string& path, std::uint64_t max_bytes = max_file_bytes()) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError(path, "cannot open the file for reading");
   const std::streamoff size = in.tellg();
-  if (size < 0) throw IoError(path, "cannot determine the file size");
-  if (static_cast<std::uint64_t>(size) > max_file_bytes())
-    throw IoError(path, "file too large (" + std::to_string(size) + " bytes)");
+  if (size < 0) throw IoError(path, "cannot determine the file size (not a regular file?)");
+  const std::uint64_t limit = max_bytes < max_file_bytes() ? max_bytes : max_file_bytes();
+  if (static_cast<std::uint64_t>(size) > limit)
+    throw IoError(path, "file of " + std::to_string(size) + " bytes exceeds the limit " +
+                            std::to_string(limit) + " (ReadLimits::max_bytes)");
   Bytes bytes(static_cast<std::size_t>(size), 0);
   in.seekg(0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
-    throw IoError(path, "read error");
+    throw IoError(path, "read error (a directory, or the file changed while reading?)");
   return bytes;
 }
 
 /// @brief Reads a whole file into memory.
-/// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
-inline std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
-  return read_file_as<std::vector<std::uint8_t>>(path);
+/// @throws IoError if it cannot be opened or read, or is larger than max_bytes.
+inline std::vector<std::uint8_t> read_file_bytes(const std::string& path,
+                                                 std::uint64_t max_bytes = max_file_bytes()) {
+  return read_file_as<std::vector<std::uint8_t>>(path, max_bytes);
 }
 
 /// @brief Reads a whole text file (JSON, YAML) into memory.
-/// @throws IoError if it cannot be opened or read, or is larger than max_file_bytes().
-inline std::string read_file_text(const std::string& path) {
-  return read_file_as<std::string>(path);
+/// @throws IoError if it cannot be opened or read, or is larger than max_bytes.
+inline std::string read_file_text(const std::string& path,
+                                  std::uint64_t max_bytes = max_file_bytes()) {
+  return read_file_as<std::string>(path, max_bytes);
 }
 
-/// @brief Writes bytes to a file, replacing it.
-/// @throws IoError if the file cannot be opened or written.
+/// @brief Writes bytes to a file atomically: to `path` + `.tmp` in the same folder first,
+/// renamed over `path` once complete, so a reader (or a crash) never sees half a file.
+/// Every abcm::io writer goes through this. A `path` that exists and is not a regular file
+/// (a device such as /dev/null, a pipe) is written directly.
+/// @throws IoError if the file cannot be opened, written or renamed (the temporary is removed).
 inline void write_file_bytes(const std::string& path, const void* data, std::size_t size) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(path, "cannot open the file for writing");
-  if (size > 0) out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.flush();
-  if (!out) throw IoError(path, "write error");
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  const bool direct =
+      type != std::filesystem::file_type::regular && type != std::filesystem::file_type::not_found;
+  const std::string tmp = direct ? path : path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(path, "cannot open the file for writing");
+    if (size > 0) out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+    out.flush();
+    if (!out) {
+      out.close();
+      if (!direct) std::remove(tmp.c_str());
+      throw IoError(path, "write error (disk full?)");
+    }
+  }
+  if (!direct && std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw IoError(path, "cannot replace the file (rename of " + tmp + " failed)");
+  }
 }
 
 }  // namespace detail

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +31,7 @@
 #include "../core/config.hpp"
 #include "detail/text.hpp"
 #include "error.hpp"
+#include "limits.hpp"
 
 namespace abcm {
 namespace io {
@@ -379,15 +381,48 @@ class Json {
   int column_ = 0;
 };
 
+namespace detail {
+
+/// @brief Index of the first member (in document order) whose key an earlier member already
+/// has, or -1: O(n log n) by sorting the member indices by key (a scan per member would be
+/// quadratic in the number of members).
+inline long first_duplicate_key(const Json::Object& members) {
+  if (members.size() < 2) return -1;
+  if (members.size() <= 8) {  // small objects: the scan is cheaper than the sort
+    for (std::size_t i = 1; i < members.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (members[j].first == members[i].first) return long(i);
+    return -1;
+  }
+  std::vector<std::size_t> order(members.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const int c = members[a].first.compare(members[b].first);
+    return c < 0 || (c == 0 && a < b);
+  });
+  long first = -1;
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (members[order[k]].first == members[order[k - 1]].first &&
+        (first < 0 || long(order[k]) < first))
+      first = long(order[k]);
+  return first;
+}
+
+}  // namespace detail
+
 /// @brief The recursive-descent parser behind parse_json (strict RFC 8259).
 class JsonParser {
  public:
-  /// Deepest nesting of arrays and objects accepted (a guard against stack exhaustion).
+  /// Default deepest nesting of arrays and objects (ReadLimits::max_depth).
   static constexpr int max_depth = 512;
 
-  /// @param text the document; @param source its name for messages and Json::source().
-  JsonParser(std::string_view text, std::string source)
-      : text_(text), source_(std::make_shared<const std::string>(std::move(source))) {}
+  /// @param text the document; @param source its name for messages and Json::source();
+  /// @param limits nesting depth and number of values accepted (max_depth, max_values).
+  JsonParser(std::string_view text, std::string source, const ReadLimits& limits = {})
+      : text_(text),
+        source_(std::make_shared<const std::string>(std::move(source))),
+        limits_(limits) {}
 
   /// @brief Parses the whole document (one value, surrounded by optional whitespace).
   /// @throws JsonError on any syntax error.
@@ -455,6 +490,8 @@ class JsonParser {
     const int line = line_;
     const std::size_t line_start = line_start_;
     if (pos_ >= text_.size()) fail("unexpected end of input, expected a JSON value");
+    if (++values_ > limits_.max_values)
+      fail("more than " + std::to_string(limits_.max_values) + " values (ReadLimits::max_values)");
     const char c = text_[pos_];
     Json v;
     if (c == '{') {
@@ -478,9 +515,10 @@ class JsonParser {
   }
 
   Json parse_object(int depth) {
-    if (depth > max_depth) fail("nesting deeper than " + std::to_string(max_depth));
+    if (depth > limits_.max_depth) fail("nesting deeper than " + std::to_string(limits_.max_depth));
     ++pos_;  // '{'
     Json::Object members;
+    std::vector<std::size_t> key_positions;
     skip_ws();
     if (pos_ < text_.size() && text_[pos_] == '}') {
       ++pos_;
@@ -492,8 +530,7 @@ class JsonParser {
         fail("unexpected " + describe_here() + ", expected a member name in double quotes");
       const std::size_t key_pos = pos_;
       std::string key = parse_string();
-      for (const auto& m : members)
-        if (m.first == key) fail_at(key_pos, "duplicate key \"" + key + "\"");
+      key_positions.push_back(key_pos);
       skip_ws();
       if (pos_ >= text_.size() || text_[pos_] != ':')
         fail("unexpected " + describe_here() + ", expected ':' after member name");
@@ -508,6 +545,10 @@ class JsonParser {
       }
       if (pos_ < text_.size() && text_[pos_] == '}') {
         ++pos_;
+        const long dup = detail::first_duplicate_key(members);
+        if (dup >= 0)
+          fail_at(key_positions[std::size_t(dup)],
+                  "duplicate key \"" + members[std::size_t(dup)].first + "\"");
         return Json(std::move(members));
       }
       fail("unexpected " + describe_here() + ", expected ',' or '}' in an object");
@@ -515,7 +556,7 @@ class JsonParser {
   }
 
   Json parse_array(int depth) {
-    if (depth > max_depth) fail("nesting deeper than " + std::to_string(max_depth));
+    if (depth > limits_.max_depth) fail("nesting deeper than " + std::to_string(limits_.max_depth));
     ++pos_;  // '['
     Json::Array items;
     skip_ws();
@@ -713,6 +754,8 @@ class JsonParser {
 
   std::string_view text_;
   std::shared_ptr<const std::string> source_;
+  ReadLimits limits_;
+  std::uint64_t values_ = 0;
   std::size_t pos_ = 0;
   int line_ = 1;
   std::size_t line_start_ = 0;
@@ -721,14 +764,16 @@ class JsonParser {
 /// @brief Parses a JSON document.
 /// @param text the document (UTF-8).
 /// @param source a name for messages, e.g. the file it came from.
+/// @param limits nesting depth, number of values and (for read_json) file size accepted.
 /// @throws JsonError naming source, line, column and the problem.
-inline Json parse_json(std::string_view text, const std::string& source = "<string>") {
-  return JsonParser(text, source).parse();
+inline Json parse_json(std::string_view text, const std::string& source = "<string>",
+                       const ReadLimits& limits = {}) {
+  return JsonParser(text, source, limits).parse();
 }
 
 /// @brief Reads and parses a JSON file. @throws IoError / JsonError naming the file.
-inline Json read_json(const std::string& path) {
-  return parse_json(detail::read_file_text(path), path);
+inline Json read_json(const std::string& path, const ReadLimits& limits = {}) {
+  return parse_json(detail::read_file_text(path, limits.max_bytes), path, limits);
 }
 
 /// @brief Writes a JSON file (pretty with `indent` spaces, compact if indent < 0), ending

@@ -29,6 +29,7 @@
 #include "detail/lzf.hpp"
 #include "detail/text.hpp"
 #include "error.hpp"
+#include "limits.hpp"
 #include "point_cloud.hpp"
 
 namespace abcm {
@@ -311,10 +312,24 @@ void pcd_extract(const PcdHeader& h, const std::uint8_t* base,
   }
 }
 
+/// @throws IoError naming the first point with an infinite coordinate (in Scalar: a value
+/// beyond float's range read into a float cloud is infinite too); NaN means missing.
 template <class Scalar>
-PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
-                              const std::string& source) {
+void pcd_check_finite(const PointCloud<Scalar>& cloud, const std::string& source) {
+  for (Index i = 0; i < cloud.xyz.cols(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (std::isinf(cloud.xyz(k, i)))
+        throw IoError(source, "PCD point " + std::to_string(i) + ": coordinate " + "xyz"[k] +
+                                  " is infinite or out of range for " +
+                                  (sizeof(Scalar) == 4 ? "float" : "double"));
+}
+
+template <class Scalar>
+PointCloud<Scalar> pcd_decode_unchecked(const std::uint8_t* data, std::size_t size,
+                                        const std::string& source, const ReadLimits& limits) {
   const PcdHeader h = pcd_parse_header(data, size, source);
+  check_limit(source, "PCD header: POINTS", std::uint64_t(h.points), limits.max_points,
+              "max_points");
   PointCloud<Scalar> cloud;
   cloud.width = h.width;
   cloud.height = h.height;
@@ -365,6 +380,8 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
       throw IoError(source, "PCD binary_compressed: compressed size " + std::to_string(compressed) +
                                 " exceeds the " + std::to_string(available - 8) +
                                 " bytes in the file (truncated?)");
+    check_limit(source, "PCD binary_compressed: uncompressed size", uncompressed, limits.max_bytes,
+                "max_bytes");
     // LZF expands at most 264 bytes from a 3-byte back reference.
     if (uncompressed / 88 > compressed)
       throw IoError(source, "PCD binary_compressed: " + std::to_string(compressed) +
@@ -461,6 +478,14 @@ PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size,
   return cloud;
 }
 
+template <class Scalar>
+PointCloud<Scalar> pcd_decode(const std::uint8_t* data, std::size_t size, const std::string& source,
+                              const ReadLimits& limits) {
+  PointCloud<Scalar> cloud = pcd_decode_unchecked<Scalar>(data, size, source, limits);
+  pcd_check_finite(cloud, source);
+  return cloud;
+}
+
 inline void pcd_append_number(std::string& out, double v, bool single) {
   if (std::isnan(v)) {
     out += "nan";
@@ -482,25 +507,28 @@ inline PcdHeader decode_pcd_header(const std::uint8_t* data, std::size_t size,
 }
 
 /// @brief Reads the header of a PCD file. @throws IoError naming the file.
-inline PcdHeader read_pcd_header(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
+inline PcdHeader read_pcd_header(const std::string& path, const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
   return detail::pcd_parse_header(bytes.data(), bytes.size(), path);
 }
 
 /// @brief Decodes a PCD file held in memory (any encoding).
-/// @throws IoError naming `source` and the problem for malformed input.
+/// @param limits ReadLimits::max_points bounds the cloud, max_bytes the decompressed data of
+/// binary_compressed files (peak memory: the input, that data, and the cloud).
+/// @throws IoError naming `source` and the problem for malformed input, an infinite
+/// coordinate (also one beyond Scalar's range) or a size beyond `limits`.
 template <class Scalar>
 PointCloud<Scalar> decode_pcd(const std::uint8_t* data, std::size_t size,
-                              const std::string& source = "<pcd>") {
-  return detail::pcd_decode<Scalar>(data, size, source);
+                              const std::string& source = "<pcd>", const ReadLimits& limits = {}) {
+  return detail::pcd_decode<Scalar>(data, size, source, limits);
 }
 
-/// @brief Reads a PCD file (ascii, binary or binary_compressed).
+/// @brief Reads a PCD file (ascii, binary or binary_compressed); see decode_pcd.
 /// @throws IoError naming the file and the problem for malformed input.
 template <class Scalar>
-PointCloud<Scalar> read_pcd(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return detail::pcd_decode<Scalar>(bytes.data(), bytes.size(), path);
+PointCloud<Scalar> read_pcd(const std::string& path, const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return detail::pcd_decode<Scalar>(bytes.data(), bytes.size(), path, limits);
 }
 
 /// @brief Encodes a cloud as a PCD v0.7 file.

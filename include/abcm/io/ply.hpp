@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <set>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -29,6 +30,7 @@
 #include "../core/config.hpp"
 #include "detail/text.hpp"
 #include "error.hpp"
+#include "limits.hpp"
 #include "point_cloud.hpp"
 
 namespace abcm {
@@ -207,11 +209,13 @@ inline std::string ply_number_text(double v) {
 }
 
 template <class Scalar>
-Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::string& source) {
+Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::string& source,
+                        const ReadLimits& limits) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   if (size < 4 || text.substr(0, 3) != "ply" || (text[3] != '\n' && text[3] != '\r'))
     throw IoError(source, "not a PLY file (missing 'ply' magic line)");
   std::vector<PlyElement> elements;
+  std::set<std::string> element_names, property_names;  // duplicates in O(log n), not O(n)
   PlyFormat format = PlyFormat::ascii;
   bool have_format = false;
   std::size_t body = 0;
@@ -250,9 +254,10 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
       if (t.size() != 3) throw IoError(source, where + "expected 'element <name> <count>'");
       if (!parse_integer(t[2], count) || count < 0 || count > (1LL << 31))
         throw IoError(source, where + "invalid element count '" + std::string(t[2]) + "'");
-      for (const PlyElement& e : elements)
-        if (e.name == t[1]) throw IoError(source, where + "duplicate element " + std::string(t[1]));
+      if (!element_names.insert(std::string(t[1])).second)
+        throw IoError(source, where + "duplicate element " + std::string(t[1]));
       elements.push_back(PlyElement{std::string(t[1]), std::uint64_t(count), {}});
+      property_names.clear();
     } else if (key == "property") {
       if (elements.empty()) throw IoError(source, where + "property before any element");
       PlyProperty p;
@@ -273,8 +278,8 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
             where +
                 "expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
       }
-      for (const PlyProperty& q : elements.back().properties)
-        if (q.name == p.name) throw IoError(source, where + "duplicate property " + p.name);
+      if (!property_names.insert(p.name).second)
+        throw IoError(source, where + "duplicate property " + p.name);
       elements.back().properties.push_back(p);
     } else {
       throw IoError(source,
@@ -304,6 +309,9 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
       throw IoError(source, "PLY data truncated: element " + e.name + " has " +
                                 std::to_string(e.count) + " entries but only " +
                                 std::to_string(cur.remaining()) + " bytes remain");
+    if (is_vertex || is_face)
+      check_limit(source, "PLY element " + e.name + ": count", e.count, limits.max_points,
+                  "max_points");
     int slot[10];  // x y z red green blue alpha nx ny nz -> property index
     std::fill(slot, slot + 10, -1);
     int face_list = -1;
@@ -367,6 +375,9 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
           if (len < 3)
             throw IoError(source, "PLY face " + std::to_string(i) + " has " + std::to_string(len) +
                                       " vertices, at least 3 needed");
+          check_limit(source, "PLY face " + std::to_string(i) + ": triangles so far",
+                      std::uint64_t(mesh.triangles.size() + len - 2), limits.max_points,
+                      "max_points");
           for (std::size_t k = 1; k + 1 < len; ++k)
             mesh.triangles.push_back({poly[0], poly[k], poly[k + 1]});
         }
@@ -374,14 +385,21 @@ Mesh<Scalar> ply_decode(const std::uint8_t* data, std::size_t size, const std::s
       if (is_vertex) {
         const Index c = Index(i);
         mesh.vertices.col(c) << Scalar(values[0]), Scalar(values[1]), Scalar(values[2]);
+        if (!mesh.vertices.col(c).allFinite())
+          throw IoError(source, "PLY vertex " + std::to_string(i) +
+                                    ": non-finite coordinate (or beyond the range of " +
+                                    (sizeof(Scalar) == 4 ? "float)" : "double)"));
         if (slot[3] >= 0)
           for (int k = 0; k < 4; ++k) {
             if (k == 3 && slot[6] < 0) break;
             const double v = std::round(std::min(255.0, std::max(0.0, values[3 + k])));
             mesh.rgba[std::size_t(4 * i) + std::size_t(k)] = std::uint8_t(v);
           }
-        if (slot[7] >= 0)
+        if (slot[7] >= 0) {
           mesh.normals.col(c) << Scalar(values[7]), Scalar(values[8]), Scalar(values[9]);
+          if (!mesh.normals.col(c).allFinite())
+            throw IoError(source, "PLY vertex " + std::to_string(i) + ": non-finite normal");
+        }
       }
     }
     vertex_done = vertex_done || is_vertex;
@@ -429,18 +447,23 @@ inline void ply_append_int(std::vector<std::uint8_t>& out, std::uint64_t v, int 
 
 }  // namespace detail
 
-/// @brief Decodes a PLY file held in memory. @throws IoError naming `source` and the problem.
+/// @brief Decodes a PLY file held in memory.
+/// @param limits ReadLimits::max_points bounds the vertices and the triangles (peak memory:
+/// the input and the mesh).
+/// @throws IoError naming `source` and the problem (also for a non-finite vertex or normal,
+/// in Scalar, and a size beyond `limits`).
 template <class Scalar>
 Mesh<Scalar> decode_ply(const std::uint8_t* data, std::size_t size,
-                        const std::string& source = "<ply>") {
-  return detail::ply_decode<Scalar>(data, size, source);
+                        const std::string& source = "<ply>", const ReadLimits& limits = {}) {
+  return detail::ply_decode<Scalar>(data, size, source, limits);
 }
 
-/// @brief Reads a PLY file (points or a mesh). @throws IoError naming the file and the problem.
+/// @brief Reads a PLY file (points or a mesh); see decode_ply.
+/// @throws IoError naming the file and the problem.
 template <class Scalar>
-Mesh<Scalar> read_ply(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return detail::ply_decode<Scalar>(bytes.data(), bytes.size(), path);
+Mesh<Scalar> read_ply(const std::string& path, const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return detail::ply_decode<Scalar>(bytes.data(), bytes.size(), path, limits);
 }
 
 /// @brief Encodes a mesh (or a point set, without triangles) as PLY.

@@ -24,10 +24,12 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../core/config.hpp"
 #include "error.hpp"
+#include "limits.hpp"
 
 namespace abcm {
 namespace io {
@@ -87,11 +89,6 @@ struct PngHeader {
 
 namespace detail {
 
-/// Largest decompressed image accepted (bytes of filtered scanlines).
-constexpr std::uint64_t png_max_raw_bytes() {
-  return std::uint64_t(1) << 30;
-}
-
 inline std::uint32_t png_be32(const std::uint8_t* p) {
   return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
          std::uint32_t(p[3]);
@@ -118,96 +115,61 @@ inline std::uint8_t png_paeth(int a, int b, int c) {
   return std::uint8_t(c);
 }
 
-/// A decoded PNG before conversion: native samples widened to 16 bits (unscaled).
-struct PngDecoded {
+/// The chunks of a PNG before decoding: header, palette, and where the IDAT data lie.
+struct PngChunks {
   PngHeader header;
-  std::vector<std::uint16_t> samples;                // width * height * stored_channels
   std::vector<std::array<std::uint8_t, 4>> palette;  // RGBA
   bool palette_has_alpha = false;
+  std::vector<std::pair<const std::uint8_t*, std::size_t>> idat;  // in the caller's buffer
+  std::size_t idat_bytes = 0;
 };
 
-/// Undoes the filters of one (sub-)image in place; rows of `row_bytes` + 1 filter byte.
-inline void png_unfilter(std::uint8_t* raw, Index rows, std::size_t row_bytes, std::size_t bpp,
-                         const std::string& source) {
-  std::vector<std::uint8_t> zero(row_bytes, 0);
-  const std::uint8_t* prev = zero.data();
-  for (Index y = 0; y < rows; ++y) {
-    std::uint8_t* line = raw + static_cast<std::size_t>(y) * (row_bytes + 1);
-    const std::uint8_t filter = line[0];
-    std::uint8_t* cur = line + 1;
-    switch (filter) {
-      case 0:
-        break;
-      case 1:
-        for (std::size_t i = bpp; i < row_bytes; ++i)
-          cur[i] = std::uint8_t(cur[i] + cur[i - bpp]);
-        break;
-      case 2:
-        for (std::size_t i = 0; i < row_bytes; ++i)
-          cur[i] = std::uint8_t(cur[i] + prev[i]);
-        break;
-      case 3:
-        for (std::size_t i = 0; i < row_bytes; ++i) {
-          const int left = i >= bpp ? cur[i - bpp] : 0;
-          cur[i] = std::uint8_t(cur[i] + ((left + prev[i]) >> 1));
-        }
-        break;
-      case 4:
-        for (std::size_t i = 0; i < row_bytes; ++i) {
-          const int left = i >= bpp ? cur[i - bpp] : 0;
-          const int up_left = i >= bpp ? prev[i - bpp] : 0;
-          cur[i] = std::uint8_t(cur[i] + png_paeth(left, prev[i], up_left));
-        }
-        break;
-      default:
-        throw IoError(source, "invalid PNG filter type " + std::to_string(filter) + " in row " +
-                                  std::to_string(y));
-    }
-    prev = cur;
+/// Undoes the filter of one row in place (`prev`: the previous row, zeros for the first).
+inline void png_unfilter_row(std::uint8_t filter, std::uint8_t* cur, const std::uint8_t* prev,
+                             std::size_t row_bytes, std::size_t bpp, const std::string& source,
+                             Index y) {
+  switch (filter) {
+    case 0:
+      break;
+    case 1:
+      for (std::size_t i = bpp; i < row_bytes; ++i)
+        cur[i] = std::uint8_t(cur[i] + cur[i - bpp]);
+      break;
+    case 2:
+      for (std::size_t i = 0; i < row_bytes; ++i)
+        cur[i] = std::uint8_t(cur[i] + prev[i]);
+      break;
+    case 3:
+      for (std::size_t i = 0; i < row_bytes; ++i) {
+        const int left = i >= bpp ? cur[i - bpp] : 0;
+        cur[i] = std::uint8_t(cur[i] + ((left + prev[i]) >> 1));
+      }
+      break;
+    case 4:
+      for (std::size_t i = 0; i < row_bytes; ++i) {
+        const int left = i >= bpp ? cur[i - bpp] : 0;
+        const int up_left = i >= bpp ? prev[i - bpp] : 0;
+        cur[i] = std::uint8_t(cur[i] + png_paeth(left, prev[i], up_left));
+      }
+      break;
+    default:
+      throw IoError(source, "invalid PNG filter type " + std::to_string(filter) + " in row " +
+                                std::to_string(y));
   }
 }
 
-/// Inflates a zlib stream into exactly `expected` bytes.
-inline std::vector<std::uint8_t> png_inflate(const std::vector<std::uint8_t>& in,
-                                             std::size_t expected, const std::string& source) {
-  std::vector<std::uint8_t> out(expected + 1);
-  z_stream zs{};
-  if (inflateInit(&zs) != Z_OK) throw IoError(source, "zlib inflateInit failed");
-  zs.next_in = const_cast<Bytef*>(in.data());
-  zs.avail_in = static_cast<uInt>(in.size());
-  zs.next_out = out.data();
-  zs.avail_out = static_cast<uInt>(out.size());
-  const int ret = inflate(&zs, Z_FINISH);
-  const std::size_t produced = zs.total_out;
-  const std::string msg = zs.msg ? zs.msg : "";
-  inflateEnd(&zs);
-  if (ret == Z_STREAM_END) {
-    if (produced != expected)
-      throw IoError(source, "PNG image data has " + std::to_string(produced) +
-                                " bytes after decompression, expected " + std::to_string(expected));
-    out.resize(expected);
-    return out;
-  }
-  if (ret == Z_DATA_ERROR || ret == Z_NEED_DICT)
-    throw IoError(source,
-                  "corrupt PNG image data (zlib: " + (msg.empty() ? "data error" : msg) + ")");
-  if (produced > expected)
-    throw IoError(source, "PNG image data is longer than " + std::to_string(expected) + " bytes");
-  throw IoError(source, "truncated PNG image data (" + std::to_string(produced) + " of " +
-                            std::to_string(expected) + " bytes)");
-}
-
-/// Parses and decodes a PNG held in memory.
-inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const std::string& source,
-                             bool header_only = false) {
+/// @brief Parses the chunks of a PNG held in memory (CRCs, order, header, palette).
+/// @throws IoError naming source for a malformed file or an image beyond limits.max_pixels.
+inline PngChunks png_parse(const std::uint8_t* data, std::size_t size, const std::string& source,
+                           const ReadLimits& limits, bool header_only = false) {
   const auto& sig = png_signature();
   if (size < 8 || !std::equal(sig.begin(), sig.end(), data))
     throw IoError(source, "not a PNG file (bad signature)");
-  PngDecoded d;
+  PngChunks d;
   PngHeader& h = d.header;
-  std::vector<std::uint8_t> idat;
   bool have_header = false, have_end = false, idat_done = false, have_idat = false;
-  std::vector<std::uint8_t> trns;
+  const std::uint8_t* trns = nullptr;
+  std::size_t trns_size = 0;
   std::size_t pos = 8;
   while (pos < size) {
     if (size - pos < 12)
@@ -219,13 +181,16 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
       if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z')))
         throw IoError(source, "invalid PNG chunk type at byte " + std::to_string(pos));
     if (length > 0x7fffffffu || length > size - pos - 12)
-      throw IoError(source, "PNG chunk " + name + " of " + std::to_string(length) +
+      throw IoError(source, "PNG chunk " + name + " at byte " + std::to_string(pos) + " of " +
+                                std::to_string(length) +
                                 " bytes runs past the end of the file (truncated?)");
     const std::uint8_t* body = type + 4;
     const std::uint32_t stored_crc = png_be32(body + length);
     const std::uint32_t crc =
         static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), type, length + 4));
-    if (crc != stored_crc) throw IoError(source, "CRC mismatch in PNG chunk " + name);
+    if (crc != stored_crc)
+      throw IoError(source,
+                    "CRC mismatch in PNG chunk " + name + " at byte " + std::to_string(pos));
     pos += 12 + std::size_t(length);
 
     if (!have_header && name != "IHDR") throw IoError(source, "PNG does not start with IHDR");
@@ -255,11 +220,9 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
       if (body[12] > 1)
         throw IoError(source, "unknown PNG interlace method " + std::to_string(body[12]));
       h.interlaced = body[12] == 1;
-      const std::uint64_t row_bits = std::uint64_t(w) * std::uint64_t(h.stored_channels() * bd);
-      const std::uint64_t raw = (row_bits / 8 + 2) * std::uint64_t(hh);
-      if (raw > png_max_raw_bytes() || std::uint64_t(w) * hh > (std::uint64_t(1) << 28))
-        throw IoError(
-            source, "PNG image too large (" + std::to_string(w) + " x " + std::to_string(hh) + ")");
+      check_limit(source,
+                  "PNG image of " + std::to_string(w) + " x " + std::to_string(hh) + ": pixels",
+                  std::uint64_t(w) * hh, limits.max_pixels, "max_pixels");
       if (header_only) return d;
     } else if (name == "PLTE") {
       if (length == 0 || length % 3 != 0 || length / 3 > 256)
@@ -269,11 +232,13 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
       for (std::size_t i = 0; i < d.palette.size(); ++i)
         d.palette[i] = {body[3 * i], body[3 * i + 1], body[3 * i + 2], 255};
     } else if (name == "tRNS") {
-      trns.assign(body, body + length);
+      trns = body;
+      trns_size = length;
     } else if (name == "IDAT") {
       if (idat_done) throw IoError(source, "IDAT chunks are not consecutive");
       have_idat = true;
-      idat.insert(idat.end(), body, body + length);
+      if (length > 0) d.idat.emplace_back(body, std::size_t(length));
+      d.idat_bytes += length;
     } else if (name == "IEND") {
       have_end = true;
       break;
@@ -287,13 +252,98 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
   if (!have_end) throw IoError(source, "PNG has no IEND chunk (truncated file?)");
   if (h.color_type == 3) {
     if (d.palette.empty()) throw IoError(source, "palette PNG without PLTE chunk");
-    if (trns.size() > d.palette.size()) throw IoError(source, "tRNS chunk longer than the palette");
-    for (std::size_t i = 0; i < trns.size(); ++i)
+    if (trns_size > d.palette.size()) throw IoError(source, "tRNS chunk longer than the palette");
+    for (std::size_t i = 0; i < trns_size; ++i)
       d.palette[i][3] = trns[i];
-    d.palette_has_alpha = !trns.empty();
+    d.palette_has_alpha = trns_size > 0;
+  }
+  return d;
+}
+
+/// @brief Inflates the IDAT stream piece by piece into caller-sized buffers: the decoder
+/// never holds more than two scanlines of decompressed data.
+class PngInflater {
+ public:
+  PngInflater(const PngChunks& chunks, const std::string& source)
+      : chunks_(chunks), source_(source) {
+    if (inflateInit(&zs_) != Z_OK) throw IoError(source, "zlib inflateInit failed");
+  }
+  ~PngInflater() { inflateEnd(&zs_); }
+  PngInflater(const PngInflater&) = delete;
+  PngInflater& operator=(const PngInflater&) = delete;
+
+  /// Fills exactly n bytes at out. @throws IoError for corrupt or truncated data.
+  void read(std::uint8_t* out, std::size_t n) {
+    zs_.next_out = out;
+    zs_.avail_out = static_cast<uInt>(n);
+    while (zs_.avail_out > 0) {
+      if (ended_)
+        throw IoError(source_, "truncated PNG image data (the zlib stream ends after " +
+                                   std::to_string(zs_.total_out) + " bytes)");
+      if (zs_.avail_in == 0) {
+        if (next_ >= chunks_.idat.size())
+          throw IoError(source_, "truncated PNG image data (" + std::to_string(zs_.total_out) +
+                                     " bytes decompressed)");
+        zs_.next_in = const_cast<Bytef*>(chunks_.idat[next_].first);
+        zs_.avail_in = static_cast<uInt>(chunks_.idat[next_].second);
+        ++next_;
+      }
+      const int ret = inflate(&zs_, Z_NO_FLUSH);
+      if (ret == Z_STREAM_END) {
+        ended_ = true;
+      } else if (ret != Z_OK && ret != Z_BUF_ERROR) {
+        throw IoError(source_, "corrupt PNG image data (zlib: " +
+                                   std::string(zs_.msg ? zs_.msg : "data error") + ")");
+      }
+    }
   }
 
-  // Pass geometry (one pass when not interlaced).
+  /// @throws IoError unless the stream ends here (no data beyond the image).
+  void finish() {
+    std::uint8_t extra[64];
+    while (!ended_) {
+      zs_.next_out = extra;
+      zs_.avail_out = sizeof(extra);
+      if (zs_.avail_in == 0) {
+        if (next_ >= chunks_.idat.size())
+          throw IoError(source_, "truncated PNG image data (the zlib stream does not end)");
+        zs_.next_in = const_cast<Bytef*>(chunks_.idat[next_].first);
+        zs_.avail_in = static_cast<uInt>(chunks_.idat[next_].second);
+        ++next_;
+      }
+      const int ret = inflate(&zs_, Z_NO_FLUSH);
+      if (zs_.avail_out != sizeof(extra))
+        throw IoError(source_, "PNG image data is longer than the image");
+      if (ret == Z_STREAM_END) {
+        ended_ = true;
+      } else if (ret != Z_OK && ret != Z_BUF_ERROR) {
+        throw IoError(source_, "corrupt PNG image data (zlib: " +
+                                   std::string(zs_.msg ? zs_.msg : "data error") + ")");
+      }
+    }
+  }
+
+ private:
+  const PngChunks& chunks_;
+  const std::string& source_;
+  z_stream zs_{};
+  std::size_t next_ = 0;
+  bool ended_ = false;
+};
+
+/// @brief Decodes the image of parsed chunks straight into `channels` (0 = natural) at
+/// 8 or 16 bits per sample: scanline by scanline, so the peak memory is the output image
+/// plus two scanlines (and the file the chunks point into).
+template <class T>
+Image<T> png_decode_image(const PngChunks& d, int channels, const std::string& source) {
+  constexpr int bits = sizeof(T) == 1 ? 8 : 16;
+  const PngHeader& h = d.header;
+  const bool palette = h.color_type == 3;
+  const int natural = palette ? (d.palette_has_alpha ? 4 : 3) : h.stored_channels();
+  if (channels == 0) channels = natural;
+  if (channels < 1 || channels > 4)
+    throw IoError(source, "cannot convert a PNG to " + std::to_string(channels) + " channels");
+
   struct Pass {
     int x0, y0, dx, dy;
   };
@@ -302,77 +352,25 @@ inline PngDecoded png_decode(const std::uint8_t* data, std::size_t size, const s
   static const Pass single[1] = {{0, 0, 1, 1}};
   const Pass* passes = h.interlaced ? adam7 : single;
   const int n_passes = h.interlaced ? 7 : 1;
-  const int channels = h.stored_channels();
-  const std::size_t bits_per_pixel = std::size_t(channels) * std::size_t(h.bit_depth);
+  const int sc = h.stored_channels();
+  const std::size_t bits_per_pixel = std::size_t(sc) * std::size_t(h.bit_depth);
   const std::size_t bpp = std::max<std::size_t>(1, bits_per_pixel / 8);
-  std::size_t expected = 0;
+  auto pass_size = [&](const Pass& ps, Index& pw, Index& ph) {
+    pw = h.width > ps.x0 ? (h.width - ps.x0 + ps.dx - 1) / ps.dx : 0;
+    ph = h.height > ps.y0 ? (h.height - ps.y0 + ps.dy - 1) / ps.dy : 0;
+  };
+  std::uint64_t expected = 0;
   for (int p = 0; p < n_passes; ++p) {
-    const Index pw =
-        h.width > passes[p].x0 ? (h.width - passes[p].x0 + passes[p].dx - 1) / passes[p].dx : 0;
-    const Index ph =
-        h.height > passes[p].y0 ? (h.height - passes[p].y0 + passes[p].dy - 1) / passes[p].dy : 0;
+    Index pw, ph;
+    pass_size(passes[p], pw, ph);
     if (pw > 0 && ph > 0)
-      expected += std::size_t(ph) * (1 + (std::size_t(pw) * bits_per_pixel + 7) / 8);
+      expected += std::uint64_t(ph) * (1 + (std::uint64_t(pw) * bits_per_pixel + 7) / 8);
   }
   // Deflate expands at most about 1032:1: refuse before allocating for a garbage size.
-  if (expected / 1032 > idat.size() + 64)
-    throw IoError(source, "truncated PNG image data (" + std::to_string(idat.size()) +
+  if (expected / 1032 > d.idat_bytes + 64)
+    throw IoError(source, "truncated PNG image data (" + std::to_string(d.idat_bytes) +
                               " compressed bytes cannot hold " + std::to_string(expected) + ")");
-  std::vector<std::uint8_t> raw = png_inflate(idat, expected, source);
 
-  d.samples.assign(std::size_t(h.width) * std::size_t(h.height) * std::size_t(channels), 0);
-  std::size_t offset = 0;
-  for (int p = 0; p < n_passes; ++p) {
-    const Pass& ps = passes[p];
-    const Index pw = h.width > ps.x0 ? (h.width - ps.x0 + ps.dx - 1) / ps.dx : 0;
-    const Index ph = h.height > ps.y0 ? (h.height - ps.y0 + ps.dy - 1) / ps.dy : 0;
-    if (pw == 0 || ph == 0) continue;
-    const std::size_t row_bytes = (std::size_t(pw) * bits_per_pixel + 7) / 8;
-    png_unfilter(raw.data() + offset, ph, row_bytes, bpp, source);
-    for (Index y = 0; y < ph; ++y) {
-      const std::uint8_t* row = raw.data() + offset + std::size_t(y) * (row_bytes + 1) + 1;
-      const Index iy = ps.y0 + y * ps.dy;
-      for (Index x = 0; x < pw; ++x) {
-        const Index ix = ps.x0 + x * ps.dx;
-        std::uint16_t* dst = &d.samples[(std::size_t(iy) * std::size_t(h.width) + std::size_t(ix)) *
-                                        std::size_t(channels)];
-        for (int c = 0; c < channels; ++c) {
-          const std::size_t s = std::size_t(x) * std::size_t(channels) + std::size_t(c);
-          std::uint16_t v;
-          if (h.bit_depth == 16) {
-            v = std::uint16_t((row[2 * s] << 8) | row[2 * s + 1]);
-          } else if (h.bit_depth == 8) {
-            v = row[s];
-          } else {
-            const std::size_t bit = s * std::size_t(h.bit_depth);
-            const int shift = 8 - h.bit_depth - int(bit % 8);
-            v = std::uint16_t((row[bit / 8] >> shift) & ((1 << h.bit_depth) - 1));
-          }
-          dst[c] = v;
-        }
-      }
-    }
-    offset += std::size_t(ph) * (row_bytes + 1);
-  }
-  if (h.color_type == 3)
-    for (const std::uint16_t idx : d.samples)
-      if (idx >= d.palette.size())
-        throw IoError(source, "palette index " + std::to_string(idx) +
-                                  " out of range (palette has " + std::to_string(d.palette.size()) +
-                                  " entries)");
-  return d;
-}
-
-/// Converts decoded samples to `channels` (0 = natural) at `bits` (8 or 16) per sample.
-template <class T>
-Image<T> png_convert(const PngDecoded& d, int channels, const std::string& source) {
-  constexpr int bits = sizeof(T) == 1 ? 8 : 16;
-  const PngHeader& h = d.header;
-  const bool palette = h.color_type == 3;
-  const int natural = palette ? (d.palette_has_alpha ? 4 : 3) : h.stored_channels();
-  if (channels == 0) channels = natural;
-  if (channels < 1 || channels > 4)
-    throw IoError(source, "cannot convert a PNG to " + std::to_string(channels) + " channels");
   const int src_bits = palette ? 8 : h.bit_depth;
   const std::uint32_t src_max = (std::uint32_t(1) << src_bits) - 1;
   const std::uint32_t dst_max = (std::uint32_t(1) << bits) - 1;
@@ -380,45 +378,67 @@ Image<T> png_convert(const PngDecoded& d, int channels, const std::string& sourc
     if (src_bits == bits) return T(v);
     return T((v * dst_max + src_max / 2) / src_max);
   };
+  const bool gray = natural <= 2;
   Image<T> img(h.width, h.height, channels);
-  const int sc = h.stored_channels();
-  const std::size_t n = std::size_t(h.width) * std::size_t(h.height);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t rgba[4];
-    int src_channels = natural;
-    if (palette) {
-      const auto& e = d.palette[d.samples[i]];
-      for (int c = 0; c < 4; ++c)
-        rgba[c] = e[std::size_t(c)];
-    } else {
-      const std::uint16_t* s = &d.samples[i * std::size_t(sc)];
-      for (int c = 0; c < sc; ++c)
-        rgba[c] = s[c];
-    }
-    // Normalise to gray(+alpha) or rgb(+alpha) in rgba[] with alpha at index 3.
-    const bool gray = src_channels <= 2;
-    std::uint32_t r, g, b, a;
-    if (gray) {
-      r = g = b = rgba[0];
-      a = src_channels == 2 ? rgba[1] : src_max;
-    } else {
-      r = rgba[0];
-      g = rgba[1];
-      b = rgba[2];
-      a = src_channels == 4 ? rgba[3] : src_max;
-    }
-    T* dst = &img.data[i * std::size_t(channels)];
-    if (channels <= 2) {
-      const std::uint32_t y = gray ? r : (299 * r + 587 * g + 114 * b + 500) / 1000;
-      dst[0] = scale(y);
-      if (channels == 2) dst[1] = scale(a);
-    } else {
-      dst[0] = scale(r);
-      dst[1] = scale(g);
-      dst[2] = scale(b);
-      if (channels == 4) dst[3] = scale(a);
+  PngInflater z(d, source);
+  for (int p = 0; p < n_passes; ++p) {
+    const Pass& ps = passes[p];
+    Index pw, ph;
+    pass_size(ps, pw, ph);
+    if (pw == 0 || ph == 0) continue;
+    const std::size_t row_bytes = (std::size_t(pw) * bits_per_pixel + 7) / 8;
+    std::vector<std::uint8_t> cur(row_bytes + 1), prev(row_bytes + 1, 0);
+    for (Index y = 0; y < ph; ++y) {
+      z.read(cur.data(), row_bytes + 1);
+      png_unfilter_row(cur[0], cur.data() + 1, prev.data() + 1, row_bytes, bpp, source, y);
+      const std::uint8_t* row = cur.data() + 1;
+      const Index iy = ps.y0 + y * ps.dy;
+      for (Index x = 0; x < pw; ++x) {
+        std::uint32_t v[4] = {0, 0, 0, 0};
+        for (int c = 0; c < sc; ++c) {
+          const std::size_t s = std::size_t(x) * std::size_t(sc) + std::size_t(c);
+          if (h.bit_depth == 16) {
+            v[c] = std::uint32_t((row[2 * s] << 8) | row[2 * s + 1]);
+          } else if (h.bit_depth == 8) {
+            v[c] = row[s];
+          } else {
+            const std::size_t bit = s * std::size_t(h.bit_depth);
+            const int shift = 8 - h.bit_depth - int(bit % 8);
+            v[c] = std::uint32_t((row[bit / 8] >> shift) & ((1 << h.bit_depth) - 1));
+          }
+        }
+        std::uint32_t r, g, b, a;
+        if (palette) {
+          if (v[0] >= d.palette.size())
+            throw IoError(source, "palette index " + std::to_string(v[0]) + " at pixel (" +
+                                      std::to_string(ps.x0 + x * ps.dx) + ", " +
+                                      std::to_string(iy) + ") out of range (palette has " +
+                                      std::to_string(d.palette.size()) + " entries)");
+          const auto& e = d.palette[v[0]];
+          r = e[0], g = e[1], b = e[2], a = e[3];
+        } else if (gray) {
+          r = g = b = v[0];
+          a = sc == 2 ? v[1] : src_max;
+        } else {
+          r = v[0], g = v[1], b = v[2];
+          a = sc == 4 ? v[3] : src_max;
+        }
+        T* dst = &img(ps.x0 + x * ps.dx, iy);
+        if (channels <= 2) {
+          const std::uint32_t l = gray ? r : (299 * r + 587 * g + 114 * b + 500) / 1000;
+          dst[0] = scale(l);
+          if (channels == 2) dst[1] = scale(a);
+        } else {
+          dst[0] = scale(r);
+          dst[1] = scale(g);
+          dst[2] = scale(b);
+          if (channels == 4) dst[3] = scale(a);
+        }
+      }
+      cur.swap(prev);
     }
   }
+  z.finish();
   return img;
 }
 
@@ -545,10 +565,10 @@ std::vector<std::uint8_t> png_encode(const Image<T>& img, int level, const std::
 }  // namespace detail
 
 /// @brief Reads only the header of a PNG file (size, bit depth, colour type).
-/// @throws IoError naming the file if it is not a valid PNG header.
-inline PngHeader read_png_header(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return detail::png_decode(bytes.data(), bytes.size(), path, true).header;
+/// @throws IoError naming the file if it is not a valid PNG header or exceeds `limits`.
+inline PngHeader read_png_header(const std::string& path, const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return detail::png_parse(bytes.data(), bytes.size(), path, limits, true).header;
 }
 
 /// @brief Decodes a PNG held in memory to 8 bits per sample.
@@ -556,35 +576,38 @@ inline PngHeader read_png_header(const std::string& path) {
 /// @param channels 0: natural (gray 1, gray + alpha 2, RGB and palette 3, RGBA and palette
 /// with tRNS 4); 1: gray (luma 0.299 R + 0.587 G + 0.114 B); 2: gray + alpha; 3: RGB; 4: RGBA.
 /// 16-bit samples are rounded to 8 bits, 1/2/4-bit gray is scaled to 0..255.
+/// @param limits ReadLimits::max_pixels bounds the image (peak memory: the image plus two
+/// scanlines).
 /// @throws IoError naming source and the problem for any malformed input.
 inline Image8 decode_png8(const std::uint8_t* data, std::size_t size, const std::string& source,
-                          int channels = 0) {
-  return detail::png_convert<std::uint8_t>(detail::png_decode(data, size, source), channels,
-                                           source);
+                          int channels = 0, const ReadLimits& limits = {}) {
+  return detail::png_decode_image<std::uint8_t>(detail::png_parse(data, size, source, limits),
+                                                channels, source);
 }
 
 /// @brief Decodes a PNG held in memory to 16 bits per sample: 16-bit samples unchanged
 /// (depth in millimetres stays exact), lower bit depths scaled to 0..65535.
-/// @param channels as for decode_png8.
+/// @param channels, limits as for decode_png8.
 /// @throws IoError naming source and the problem for any malformed input.
 inline Image16 decode_png16(const std::uint8_t* data, std::size_t size, const std::string& source,
-                            int channels = 0) {
-  return detail::png_convert<std::uint16_t>(detail::png_decode(data, size, source), channels,
-                                            source);
+                            int channels = 0, const ReadLimits& limits = {}) {
+  return detail::png_decode_image<std::uint16_t>(detail::png_parse(data, size, source, limits),
+                                                 channels, source);
 }
 
 /// @brief Reads a PNG file at 8 bits per sample (see decode_png8).
 /// @throws IoError naming the file and the problem.
-inline Image8 read_png8(const std::string& path, int channels = 0) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return decode_png8(bytes.data(), bytes.size(), path, channels);
+inline Image8 read_png8(const std::string& path, int channels = 0, const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return decode_png8(bytes.data(), bytes.size(), path, channels, limits);
 }
 
 /// @brief Reads a PNG file at 16 bits per sample (see decode_png16).
 /// @throws IoError naming the file and the problem.
-inline Image16 read_png16(const std::string& path, int channels = 0) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  return decode_png16(bytes.data(), bytes.size(), path, channels);
+inline Image16 read_png16(const std::string& path, int channels = 0,
+                          const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return decode_png16(bytes.data(), bytes.size(), path, channels, limits);
 }
 
 /// @brief Encodes an 8-bit image (1-4 channels) as PNG.
@@ -653,17 +676,28 @@ Image16 depth_to_image(const Eigen::MatrixBase<Derived>& depth,
   return image;
 }
 
+/// @brief Decodes a depth PNG held in memory (16-bit gray, `unit` metres per count,
+/// 0 = missing) to metres. @throws IoError naming source if it is not a 16-bit gray PNG or is
+/// malformed.
+template <class Scalar>
+DepthImage<Scalar> decode_depth_png(const std::uint8_t* data, std::size_t size,
+                                    const std::string& source, Scalar unit = Scalar(0.001),
+                                    const ReadLimits& limits = {}) {
+  const detail::PngChunks d = detail::png_parse(data, size, source, limits);
+  if (d.header.bit_depth != 16 || d.header.color_type != 0)
+    throw IoError(source, "a depth PNG is 16-bit gray, this one has bit depth " +
+                              std::to_string(d.header.bit_depth) + " and colour type " +
+                              std::to_string(d.header.color_type));
+  return depth_from_image(detail::png_decode_image<std::uint16_t>(d, 1, source), unit, source);
+}
+
 /// @brief Reads a depth PNG (16-bit gray, `unit` metres per count, 0 = missing) in metres.
 /// @throws IoError naming the file if it is not a 16-bit gray PNG or is malformed.
 template <class Scalar>
-DepthImage<Scalar> read_depth_png(const std::string& path, Scalar unit = Scalar(0.001)) {
-  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
-  const detail::PngDecoded d = detail::png_decode(bytes.data(), bytes.size(), path);
-  if (d.header.bit_depth != 16 || d.header.color_type != 0)
-    throw IoError(path, "a depth PNG is 16-bit gray, this one has bit depth " +
-                            std::to_string(d.header.bit_depth) + " and colour type " +
-                            std::to_string(d.header.color_type));
-  return depth_from_image(detail::png_convert<std::uint16_t>(d, 1, path), unit, path);
+DepthImage<Scalar> read_depth_png(const std::string& path, Scalar unit = Scalar(0.001),
+                                  const ReadLimits& limits = {}) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, limits.max_bytes);
+  return decode_depth_png<Scalar>(bytes.data(), bytes.size(), path, unit, limits);
 }
 
 /// @brief Writes depth in metres as a 16-bit gray PNG in `unit` (default millimetres),

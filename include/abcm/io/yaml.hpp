@@ -28,6 +28,7 @@
 #include "detail/text.hpp"
 #include "error.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 
 namespace abcm {
 namespace io {
@@ -35,16 +36,17 @@ namespace io {
 /// @brief The parser behind parse_yaml (see the file comment for the supported subset).
 class YamlParser {
  public:
-  /// @param text the document; @param source its name for messages.
-  YamlParser(std::string_view text, std::string source)
-      : source_(std::make_shared<const std::string>(std::move(source))) {
+  /// @param text the document; @param source its name for messages;
+  /// @param limits nesting depth and number of values accepted (max_depth, max_values).
+  YamlParser(std::string_view text, std::string source, const ReadLimits& limits = {})
+      : source_(std::make_shared<const std::string>(std::move(source))), limits_(limits) {
     split_lines(text);
   }
 
   /// @brief Parses the document. @throws JsonError naming source, line, column and problem.
   Json parse() {
     if (lines_.empty()) return Json();
-    Json v = parse_block(lines_[0].indent);
+    Json v = parse_block(lines_[0].indent, 1);
     if (cur_ < lines_.size()) {
       const Line& l = lines_[cur_];
       if (l.indent == lines_[0].indent && v.is_array())
@@ -57,15 +59,20 @@ class YamlParser {
  private:
   struct Line {
     int number;           // 1-based
-    int indent;           // leading spaces
+    int indent;           // leading spaces, then the column - 1 where the unparsed rest starts
     std::string content;  // without indentation and comment, right-trimmed
+    std::size_t start;    // first unparsed byte of content (after "- " items of this line)
+    std::string_view rest() const { return std::string_view(content).substr(start); }
   };
 
   [[noreturn]] void fail(int line, int column, const std::string& problem) const {
     throw JsonError(*source_, line, column, problem);
   }
 
-  Json at(Json v, int line, int column) const {
+  Json at(Json v, int line, int column) {
+    if (++values_ > limits_.max_values)
+      fail(line, column,
+           "more than " + std::to_string(limits_.max_values) + " values (ReadLimits::max_values)");
     v.source_ = source_;
     v.line_ = line;
     v.column_ = column;
@@ -102,7 +109,7 @@ class YamlParser {
       if (content == "...") break;
       if (content[0] == '%') fail(number, indent + 1, "YAML directives are not supported");
       started = true;
-      lines_.push_back(Line{number, indent, content});
+      lines_.push_back(Line{number, indent, content, 0});
       if (end == text.size()) break;
     }
   }
@@ -137,7 +144,15 @@ class YamlParser {
     return std::string(s.substr(0, end));
   }
 
-  static bool is_seq_item(const std::string& c) { return c == "-" || c.rfind("- ", 0) == 0; }
+  static bool is_seq_item(std::string_view c) {
+    return c == "-" || (c.size() >= 2 && c[0] == '-' && c[1] == ' ');
+  }
+
+  void check_depth(int depth, int line, int column) const {
+    if (depth > limits_.max_depth)
+      fail(line, column,
+           "nesting deeper than " + std::to_string(limits_.max_depth) + " (ReadLimits::max_depth)");
+  }
 
   // Position of the ':' ending a mapping key in s (outside quotes and brackets), or npos.
   static std::size_t key_colon(std::string_view s) {
@@ -164,51 +179,52 @@ class YamlParser {
     return std::string_view::npos;
   }
 
-  Json parse_block(int indent) {
+  Json parse_block(int indent, int depth) {
     const Line& l = lines_[cur_];
     if (l.indent != indent) fail(l.number, l.indent + 1, "unexpected indentation");
-    return is_seq_item(l.content) ? parse_sequence(indent) : parse_mapping(indent);
+    return is_seq_item(l.rest()) ? parse_sequence(indent, depth) : parse_mapping(indent, depth);
   }
 
   // The value after "key:" or "-" when nothing follows on the line: a nested block, a
   // sequence at the parent's indentation (only after a key), or null.
-  Json nested_value(int parent_indent, bool after_key, int line, int column) {
+  Json nested_value(int parent_indent, bool after_key, int line, int column, int depth) {
     if (cur_ < lines_.size()) {
       const Line& n = lines_[cur_];
-      if (n.indent > parent_indent) return parse_block(n.indent);
-      if (after_key && n.indent == parent_indent && is_seq_item(n.content))
-        return parse_sequence(n.indent);
+      if (n.indent > parent_indent) return parse_block(n.indent, depth);
+      if (after_key && n.indent == parent_indent && is_seq_item(n.rest()))
+        return parse_sequence(n.indent, depth);
     }
     return at(Json(), line, column);
   }
 
-  Json parse_sequence(int indent) {
+  Json parse_sequence(int indent, int depth) {
     const int line0 = lines_[cur_].number;
+    check_depth(depth, line0, indent + 1);
     Json::Array items;
     while (cur_ < lines_.size() && lines_[cur_].indent == indent &&
-           is_seq_item(lines_[cur_].content)) {
+           is_seq_item(lines_[cur_].rest())) {
       Line& l = lines_[cur_];
-      const std::string rest = l.content.size() > 1 ? l.content.substr(2) : std::string();
-      std::size_t skip = 0;
-      while (skip < rest.size() && rest[skip] == ' ')
+      // Skip "-" and the spaces after it without copying the rest of the line.
+      std::size_t skip = 1;
+      while (skip < l.rest().size() && l.rest()[skip] == ' ')
         ++skip;
-      const int col = indent + 3 + int(skip);
-      const std::string item = rest.substr(skip);
+      const int col = indent + 1 + int(skip);
+      const std::string_view item = l.rest().substr(skip);
       if (item.empty()) {
         ++cur_;
-        items.push_back(nested_value(indent, false, l.number, indent + 1));
+        items.push_back(nested_value(indent, false, l.number, indent + 1, depth + 1));
       } else if (key_colon(item) != std::string_view::npos && !is_seq_item(item)) {
         // "- key: value": a mapping whose keys are indented like this first key.
         l.indent = col - 1;
-        l.content = item;
-        items.push_back(parse_mapping(col - 1));
+        l.start += skip;
+        items.push_back(parse_mapping(col - 1, depth + 1));
       } else if (is_seq_item(item)) {
         l.indent = col - 1;
-        l.content = item;
-        items.push_back(parse_sequence(col - 1));
+        l.start += skip;
+        items.push_back(parse_sequence(col - 1, depth + 1));
       } else {
         ++cur_;
-        items.push_back(parse_inline(item, l.number, col));
+        items.push_back(parse_inline(item, l.number, col, depth + 1));
       }
     }
     if (cur_ < lines_.size() && lines_[cur_].indent > indent)
@@ -216,35 +232,36 @@ class YamlParser {
     return at(Json(std::move(items)), line0, indent + 1);
   }
 
-  Json parse_mapping(int indent) {
+  Json parse_mapping(int indent, int depth) {
     const int line0 = lines_[cur_].number;
+    check_depth(depth, line0, indent + 1);
     Json::Object members;
+    std::vector<int> key_lines;
     while (cur_ < lines_.size() && lines_[cur_].indent == indent) {
       const Line& l = lines_[cur_];
-      if (is_seq_item(l.content))
+      const std::string_view content = l.rest();
+      if (is_seq_item(content))
         fail(l.number, indent + 1, "a sequence item where a mapping key was expected");
-      const std::size_t colon = key_colon(l.content);
+      const std::size_t colon = key_colon(content);
       if (colon == std::string_view::npos) fail(l.number, indent + 1, "expected 'key: value'");
-      std::string key_text = l.content.substr(0, colon);
+      std::string_view key_text = content.substr(0, colon);
       while (!key_text.empty() && key_text.back() == ' ')
-        key_text.pop_back();
-      const Json key = parse_inline(key_text, l.number, indent + 1);
-      if (!key.is_string() && !key.is_number() && !key.is_bool())
-        fail(l.number, indent + 1, "mapping keys must be scalars");
-      const std::string name = key.is_string() ? key.as_string() : key_text;
-      for (const auto& m : members)
-        if (m.first == name) fail(l.number, indent + 1, "duplicate key \"" + name + "\"");
+        key_text.remove_suffix(1);
+      members.emplace_back(key_name(parse_inline(key_text, l.number, indent + 1, depth + 1),
+                                    key_text, l.number, indent + 1),
+                           Json());
+      key_lines.push_back(l.number);
       std::size_t v = colon + 1;
-      while (v < l.content.size() && l.content[v] == ' ')
+      while (v < content.size() && content[v] == ' ')
         ++v;
       const int line = l.number;
       const int col = indent + 1 + int(v);
-      const std::string value = l.content.substr(v);
+      const std::string_view value = content.substr(v);
       ++cur_;
       if (value.empty()) {
-        members.emplace_back(name, nested_value(indent, true, line, col));
+        members.back().second = nested_value(indent, true, line, col, depth + 1);
       } else {
-        members.emplace_back(name, parse_inline(value, line, col));
+        members.back().second = parse_inline(value, line, col, depth + 1);
         if (cur_ < lines_.size() && lines_[cur_].indent > indent)
           fail(lines_[cur_].number, lines_[cur_].indent + 1,
                "unexpected indentation (multi-line plain scalars are not supported)");
@@ -252,22 +269,33 @@ class YamlParser {
     }
     if (cur_ < lines_.size() && lines_[cur_].indent > indent)
       fail(lines_[cur_].number, lines_[cur_].indent + 1, "unexpected indentation in a mapping");
+    const long dup = detail::first_duplicate_key(members);
+    if (dup >= 0)
+      fail(key_lines[std::size_t(dup)], indent + 1,
+           "duplicate key \"" + members[std::size_t(dup)].first + "\"");
     return at(Json(std::move(members)), line0, indent + 1);
   }
 
+  // The member name of a mapping key: a string as parsed, a number or boolean as written
+  // (`.inf: 1` is the key ".inf"); null and collections are not keys.
+  std::string key_name(const Json& key, std::string_view text, int line, int column) const {
+    if (key.is_string()) return key.as_string();
+    if (!key.is_number() && !key.is_bool()) fail(line, column, "mapping keys must be scalars");
+    return std::string(text);
+  }
+
   // A scalar or a one-line flow collection that must use all of s.
-  Json parse_inline(const std::string& s, int line, int col) {
+  Json parse_inline(std::string_view s, int line, int col, int depth) {
     std::size_t pos = 0;
-    Json v = parse_flow_value(s, pos, line, col, 0, false);
+    Json v = parse_flow_value(s, pos, line, col, depth, false);
     while (pos < s.size() && s[pos] == ' ')
       ++pos;
     if (pos < s.size()) fail(line, col + int(pos), "unexpected text after the value");
     return v;
   }
 
-  Json parse_flow_value(const std::string& s, std::size_t& pos, int line, int col, int depth,
+  Json parse_flow_value(std::string_view s, std::size_t& pos, int line, int col, int depth,
                         bool in_flow) {
-    if (depth > 256) fail(line, col + int(pos), "nesting too deep");
     while (pos < s.size() && s[pos] == ' ')
       ++pos;
     const int c0 = col + int(pos);
@@ -278,10 +306,12 @@ class YamlParser {
     if ((c == '|' || c == '>') && !in_flow)
       fail(line, c0, "YAML block scalars ('|', '>') are not supported");
     if (c == '[' || c == '{') {
+      check_depth(depth, line, c0);
       const char close = c == '[' ? ']' : '}';
       ++pos;
       Json::Array items;
       Json::Object members;
+      std::vector<int> key_columns;
       auto skip_to_next = [&] {  // the next item, ',' or the closing bracket on this line
         while (pos < s.size() && s[pos] == ' ')
           ++pos;
@@ -299,18 +329,23 @@ class YamlParser {
         if (c == '[') {
           items.push_back(parse_flow_value(s, pos, line, col, depth + 1, true));
         } else {
+          while (pos < s.size() && s[pos] == ' ')
+            ++pos;
+          const std::size_t key_start = pos;
           const int kc = col + int(pos);
           Json key = parse_flow_value(s, pos, line, col, depth + 1, true);
+          std::string_view key_text = s.substr(key_start, pos - key_start);
+          while (!key_text.empty() && key_text.back() == ' ')
+            key_text.remove_suffix(1);
+          std::string name = key_name(key, key_text, line, kc);
           while (pos < s.size() && s[pos] == ' ')
             ++pos;
           if (pos >= s.size() || s[pos] != ':')
             fail(line, col + int(pos), "expected ':' in a flow mapping");
           ++pos;
           Json value = parse_flow_value(s, pos, line, col, depth + 1, true);
-          const std::string name = key.is_string() ? key.as_string() : key.dump();
-          for (const auto& m : members)
-            if (m.first == name) fail(line, kc, "duplicate key \"" + name + "\"");
-          members.emplace_back(name, std::move(value));
+          members.emplace_back(std::move(name), std::move(value));
+          key_columns.push_back(kc);
         }
         skip_to_next();
         if (s[pos] == ',') {
@@ -319,6 +354,10 @@ class YamlParser {
           fail(line, col + int(pos), std::string("expected ',' or '") + close + "'");
         }
       }
+      const long dup = detail::first_duplicate_key(members);
+      if (dup >= 0)
+        fail(line, key_columns[std::size_t(dup)],
+             "duplicate key \"" + members[std::size_t(dup)].first + "\"");
       return c == '[' ? at(Json(std::move(items)), line, c0)
                       : at(Json(std::move(members)), line, c0);
     }
@@ -338,7 +377,7 @@ class YamlParser {
     return at(typed(s.substr(start, end - start)), line, c0);
   }
 
-  std::string parse_quoted(const std::string& s, std::size_t& pos, int line, int col) {
+  std::string parse_quoted(std::string_view s, std::size_t& pos, int line, int col) {
     const char q = s[pos++];
     std::string out;
     for (;;) {
@@ -385,7 +424,12 @@ class YamlParser {
           case 'u': {
             // Reuse the JSON parser for the \uXXXX escape (and its validation).
             if (pos + 4 > s.size()) fail(line, col + int(pos), "truncated \\u escape");
-            out += parse_json("\"\\u" + s.substr(pos, 4) + "\"", *source_).as_string();
+            try {
+              out +=
+                  parse_json("\"\\u" + std::string(s.substr(pos, 4)) + "\"", *source_).as_string();
+            } catch (const JsonError& e) {
+              fail(line, col + int(pos) - 2, e.problem());
+            }
             pos += 4;
             break;
           }
@@ -398,7 +442,7 @@ class YamlParser {
     }
   }
 
-  static Json typed(const std::string& t) {
+  static Json typed(std::string_view t) {
     if (t.empty() || t == "~" || t == "null" || t == "Null" || t == "NULL") return Json();
     if (t == "true" || t == "True" || t == "TRUE") return Json(true);
     if (t == "false" || t == "False" || t == "FALSE") return Json(false);
@@ -429,7 +473,7 @@ class YamlParser {
       number = exp > 0;
     }
     if (number && i == t.size()) {
-      const std::string_view text(t);
+      const std::string_view text = t;
       double v = 0;
       if (detail::parse_decimal(text, v) == detail::DecimalParse::ok ||
           (text.back() == '.' &&  // "1."
@@ -440,20 +484,24 @@ class YamlParser {
   }
 
   std::shared_ptr<const std::string> source_;
+  ReadLimits limits_;
+  std::uint64_t values_ = 0;
   std::vector<Line> lines_;
   std::size_t cur_ = 0;
 };
 
 /// @brief Parses a YAML document of the supported subset (see yaml.hpp) into a Json value.
 /// @param source a name for messages, e.g. the file it came from.
+/// @param limits nesting depth, number of values and (for read_yaml) file size accepted.
 /// @throws JsonError naming source, line, column and the problem (also for unsupported features).
-inline Json parse_yaml(std::string_view text, const std::string& source = "<yaml>") {
-  return YamlParser(text, source).parse();
+inline Json parse_yaml(std::string_view text, const std::string& source = "<yaml>",
+                       const ReadLimits& limits = {}) {
+  return YamlParser(text, source, limits).parse();
 }
 
 /// @brief Reads a YAML file of the supported subset. @throws IoError / JsonError naming the file.
-inline Json read_yaml(const std::string& path) {
-  return parse_yaml(detail::read_file_text(path), path);
+inline Json read_yaml(const std::string& path, const ReadLimits& limits = {}) {
+  return parse_yaml(detail::read_file_text(path, limits.max_bytes), path, limits);
 }
 
 }  // namespace io

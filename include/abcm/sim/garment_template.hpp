@@ -24,6 +24,14 @@ namespace abcm::sim {
 /// Version of the template file format this library writes and reads (docs/simulation.md).
 inline constexpr int kTemplateFormatVersion = 1;
 
+/// Most outline vertices (and points per skeleton branch) of a valid template: the outline's
+/// self-intersection test is quadratic in its vertices, so this bounds its time.
+inline constexpr Index kMaxTemplateVertices = 4096;
+
+/// Largest absolute template coordinate in metres: every coordinate and its products stay
+/// finite in float.
+inline constexpr double kMaxTemplateCoordinate = 1000.0;
+
 /// The garment category names used on the command line and in template files.
 inline const std::vector<std::string>& garment_categories() {
   static const std::vector<std::string> names{"leg_warmer", "pants",   "shorts", "skirt",
@@ -146,6 +154,37 @@ bool is_simple_polygon(const Points2<Scalar>& p) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// Whether every coordinate is finite with magnitude at most kMaxTemplateCoordinate.
+template <class Derived>
+bool within_template_range(const Eigen::MatrixBase<Derived>& m) {
+  for (Index c = 0; c < m.cols(); ++c)
+    for (Index r = 0; r < m.rows(); ++r)
+      if (!(std::abs(double(m(r, c))) <= kMaxTemplateCoordinate)) return false;
+  return true;
+}
+
+/// @brief The problem of opening `k` alone (name, end vertices, overlap with the openings
+/// already marked in `used`, which it then marks), or an empty string.
+template <class Scalar>
+std::string opening_problem(const GarmentTemplate<Scalar>& t, std::size_t k,
+                            std::vector<int>& used) {
+  const Index n = t.outline.cols();
+  const auto& o = t.openings[k];
+  if (o.name.empty()) return "opening " + std::to_string(k) + " has no name";
+  if (o.from < 0 || o.from >= n || o.to < 0 || o.to >= n)
+    return "opening '" + o.name + "' refers to an outline vertex out of range [0, " +
+           std::to_string(n - 1) + "]";
+  if (o.from == o.to) return "opening '" + o.name + "' has identical end vertices";
+  for (Index i = o.from; i != o.to; i = (i + 1) % n)
+    if (used[static_cast<std::size_t>(i)]++)
+      return "opening '" + o.name + "' overlaps another opening";
+  return {};
+}
+
+}  // namespace detail
+
 /// @brief Checks a template's consistency.
 /// @return an empty string when valid, else a description of the first problem found.
 template <class Scalar>
@@ -153,7 +192,12 @@ std::string template_problem(const GarmentTemplate<Scalar>& t) {
   const Index n = t.outline.cols();
   if (t.category.empty()) return "empty category";
   if (n < 3) return "the outline needs at least 3 vertices";
+  if (n > kMaxTemplateVertices)
+    return "the outline has " + std::to_string(n) + " vertices, at most " +
+           std::to_string(kMaxTemplateVertices) + " are supported";
   if (!t.outline.allFinite()) return "non-finite outline coordinate";
+  if (!detail::within_template_range(t.outline))
+    return "outline coordinate beyond " + std::to_string(int(kMaxTemplateCoordinate)) + " m";
   for (Index i = 0; i < n; ++i)
     if ((t.outline.col(i) - t.outline.col((i + 1) % n)).norm() < Scalar(1e-4))
       return "outline vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) +
@@ -164,28 +208,31 @@ std::string template_problem(const GarmentTemplate<Scalar>& t) {
   if (t.openings.empty()) return "no openings";
   std::vector<int> used(static_cast<std::size_t>(n), 0);
   for (std::size_t k = 0; k < t.openings.size(); ++k) {
-    const auto& o = t.openings[k];
-    if (o.name.empty()) return "opening " + std::to_string(k) + " has no name";
-    if (o.from < 0 || o.from >= n || o.to < 0 || o.to >= n)
-      return "opening '" + o.name + "' refers to an outline vertex out of range [0, " +
-             std::to_string(n - 1) + "]";
-    if (o.from == o.to) return "opening '" + o.name + "' has identical end vertices";
-    for (std::size_t j = 0; j < k; ++j)
-      if (t.openings[j].name == o.name) return "duplicate opening name '" + o.name + "'";
-    const auto path = t.opening_path(k);
-    for (std::size_t e = 0; e + 1 < path.size(); ++e) {
-      if (used[static_cast<std::size_t>(path[e])]++)
-        return "opening '" + o.name + "' overlaps another opening";
-    }
+    const std::string p = detail::opening_problem(t, k, used);
+    if (!p.empty()) return p;
   }
-  if (t.opening_index(t.entry_opening) < 0)
+  // Names sorted once: duplicate and lookup checks in O(k log k), not O(k^2).
+  std::vector<std::string> names;
+  for (const auto& o : t.openings)
+    names.push_back(o.name);
+  std::sort(names.begin(), names.end());
+  for (std::size_t k = 1; k < names.size(); ++k)
+    if (names[k] == names[k - 1]) return "duplicate opening name '" + names[k] + "'";
+  const auto known = [&](const std::string& name) {
+    return std::binary_search(names.begin(), names.end(), name);
+  };
+  if (!known(t.entry_opening))
     return "entry opening (b_0) '" + t.entry_opening + "' is not one of the openings";
-  if (!t.skeleton_center.allFinite()) return "non-finite skeleton centre";
+  if (!detail::within_template_range(t.skeleton_center))
+    return "non-finite skeleton centre, or beyond " + std::to_string(int(kMaxTemplateCoordinate)) +
+           " m";
   for (const auto& b : t.branches) {
-    if (t.opening_index(b.opening) < 0)
-      return "skeleton branch refers to unknown opening '" + b.opening + "'";
-    if (b.points.cols() < 1 || !b.points.allFinite())
-      return "skeleton branch '" + b.opening + "' needs at least one finite point";
+    if (!known(b.opening)) return "skeleton branch refers to unknown opening '" + b.opening + "'";
+    if (b.points.cols() < 1 || b.points.cols() > kMaxTemplateVertices ||
+        !detail::within_template_range(b.points))
+      return "skeleton branch '" + b.opening + "' needs 1 to " +
+             std::to_string(kMaxTemplateVertices) + " points with coordinates within " +
+             std::to_string(int(kMaxTemplateCoordinate)) + " m";
   }
   return {};
 }

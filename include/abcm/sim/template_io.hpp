@@ -8,7 +8,10 @@
 /// `abcm::io: pants_child.json:14:18: opening 'waist': vertex 12 out of range [0, 6]`.
 #pragma once
 
+#include <set>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "../io/json.hpp"
 #include "garment_template.hpp"
@@ -21,14 +24,17 @@ inline Vec2<double> json_point2(const io::Json& j) {
   if (!j.is_array() || j.size() != 2 || !j.at(0).is_number() || !j.at(1).is_number())
     throw j.error("expected a 2D point [x, y] in metres");
   const Vec2<double> p(j.at(0).as_number(), j.at(1).as_number());
-  if (!p.allFinite()) throw j.error("non-finite coordinate");
+  if (!within_template_range(p))
+    throw j.error("coordinate beyond " + std::to_string(int(kMaxTemplateCoordinate)) +
+                  " m (a template is in metres)");
   return p;
 }
 
 inline Points2<double> json_points2(const io::Json& j, std::size_t least) {
   if (!j.is_array()) throw j.error("expected an array of 2D points [[x, y], ...]");
-  if (j.size() < least)
-    throw j.error("expected at least " + std::to_string(least) + " points, got " +
+  if (j.size() < least || j.size() > std::size_t(kMaxTemplateVertices))
+    throw j.error("expected " + std::to_string(least) + " to " +
+                  std::to_string(kMaxTemplateVertices) + " points, got " +
                   std::to_string(j.size()));
   Points2<double> p(2, static_cast<Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i)
@@ -85,6 +91,10 @@ GarmentTemplate<Scalar> template_from_json(const io::Json& j) {
   const io::Json& openings = j.at("openings");
   if (!openings.is_array() || openings.size() == 0)
     throw openings.error("openings: expected a non-empty array");
+  // Each opening is checked alone, against the vertices the earlier ones use (the outline's
+  // O(n^2) simplicity test ran once above); the whole template is checked once at the end.
+  std::vector<int> used(static_cast<std::size_t>(n), 0);
+  std::set<std::string> names;
   for (const io::Json& o : openings.as_array()) {
     if (!o.is_object()) throw o.error("an opening must be an object {name, from, to}");
     TemplateOpening op;
@@ -98,42 +108,50 @@ GarmentTemplate<Scalar> template_from_json(const io::Json& j) {
       (std::string(key) == "from" ? op.from : op.to) = static_cast<Index>(idx);
     }
     t.openings.push_back(op);
-    t.entry_opening = op.name;  // provisional, for per-opening checks below
-    GarmentTemplate<double> probe = t;
-    const std::string p = template_problem(probe);
+    const std::string p = detail::opening_problem(t, t.openings.size() - 1, used);
     if (!p.empty()) throw o.error(p);
+    if (!names.insert(op.name).second) throw o.error("duplicate opening name '" + op.name + "'");
   }
+  const auto known = [&](const std::string& name) { return names.count(name) > 0; };
   const io::Json& entry = j.at("entry_opening");
   t.entry_opening = detail::json_string(j, "entry_opening");
-  if (t.opening_index(t.entry_opening) < 0)
+  if (!known(t.entry_opening))
     throw entry.error("entry_opening '" + t.entry_opening + "' is not one of the openings");
   const io::Json& sk = j.at("skeleton");
   if (!sk.is_object()) throw sk.error("skeleton must be an object {center, branches}");
   t.skeleton_center = detail::json_point2(sk.at("center"));
   const io::Json& branches = sk.at("branches");
   if (!branches.is_array()) throw branches.error("branches: expected an array");
+  std::set<std::string> branch_names;
   for (const io::Json& b : branches.as_array()) {
     if (!b.is_object()) throw b.error("a branch must be an object {opening, points}");
     TemplateBranch<double> br;
     br.opening = detail::json_string(b, "opening");
-    if (t.opening_index(br.opening) < 0)
+    if (!known(br.opening))
       throw b.at("opening").error("branch refers to unknown opening '" + br.opening + "'");
-    for (const auto& other : t.branches)
-      if (other.opening == br.opening)
-        throw b.at("opening").error("second branch for opening '" + br.opening + "'");
+    if (!branch_names.insert(br.opening).second)
+      throw b.at("opening").error("second branch for opening '" + br.opening + "'");
     br.points = detail::json_points2(b.at("points"), 1);
     t.branches.push_back(br);
   }
   const std::string p = template_problem(t);
   if (!p.empty()) throw j.error(p);
-  return t.template cast<Scalar>();
+  GarmentTemplate<Scalar> out = t.template cast<Scalar>();
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    // Rounding to Scalar can make vertices coincide or the outline touch itself.
+    const std::string q = template_problem(out);
+    if (!q.empty())
+      throw j.error("in " + std::string(sizeof(Scalar) == 4 ? "float" : "Scalar") +
+                    " precision: " + q);
+  }
+  return out;
 }
 
 /// @brief Reads a template file. @throws io::IoError / io::JsonError naming the file, line and
 /// problem.
 template <class Scalar = double>
-GarmentTemplate<Scalar> load_template(const std::string& path) {
-  return template_from_json<Scalar>(io::read_json(path));
+GarmentTemplate<Scalar> load_template(const std::string& path, const io::ReadLimits& limits = {}) {
+  return template_from_json<Scalar>(io::read_json(path, limits));
 }
 
 /// @brief Reads the shipped template `<category>_<size>.json` from template_directory()
