@@ -25,7 +25,7 @@ expect() {
   local got=$?
   local ok=1
   [ "$got" -eq "$code" ] || ok=0
-  grep -Eq -- "$pattern" "$work/stderr" || ok=0
+  [ -z "$pattern" ] || grep -Eq -- "$pattern" "$work/stderr" || ok=0
   if [ -n "$absent" ] && { [ -e "$absent" ] || [ -e "$absent.tmp" ]; }; then ok=0; fi
   if [ "$ok" -eq 1 ]; then
     echo "ok   abcm $* -> $got"
@@ -49,6 +49,8 @@ printf '{"category": "pants", "center": [0, 0, 0], "center": [1, 1, 1]}' >"$work
 printf '{"category": "robe"}' >"$work/robe.json"
 printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nDATA ascii\n0 0 0\n' \
   >"$work/short.pcd"
+printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n0 0 1\n' \
+  >"$work/ok.pcd"
 mkdir -p "$work/clouds"
 cp "$work/garbage.pcd" "$work/clouds/frame_0000.pcd"
 out=$work/out
@@ -70,7 +72,7 @@ case "$cmd" in
     expect 2 "unknown input type" -- convert "$work/x.txt" "$out.pcd"
     expect 2 "unknown output type" --no-output "$out.txt" -- convert "$work/short.pcd" "$out.txt"
     expect 1 "cannot open" --no-output "$out.ply" -- convert "$missing" "$out.ply"
-    expect 1 "dir.pcd: (cannot|read error)" --no-output "$out.ply" -- \
+    expect 1 "dir.pcd: is a directory" --no-output "$out.ply" -- \
       convert "$work/dir.pcd" "$out.ply"
     expect 1 "garbage.pcd: PCD header line 1: unknown PCD header keyword" \
       --no-output "$out.ply" -- convert "$work/garbage.pcd" "$out.ply"
@@ -80,8 +82,10 @@ case "$cmd" in
       convert "$work/truncated.ply" "$out.pcd"
     expect 1 "huge.png: .*ReadLimits::max_pixels" --no-output "$out.pcd" -- \
       convert "$work/huge.png" "$out.pcd" --intrinsics 500,500,320,240
-    expect 1 "cannot open the file for writing" -- \
-      convert "$work/short.pcd" "$work/no/such/dir/out.ply"
+    expect 1 "out.ply: cannot open the file for writing" -- \
+      convert "$work/ok.pcd" "$work/no/such/dir/out.ply"
+    expect 0 "" --no-output "$out.pcd.tmp" -- convert "$work/ok.pcd" "$out.pcd" --encoding ascii
+    [ -s "$out.pcd" ] || { echo "FAIL convert wrote no $out.pcd"; failures=$((failures + 1)); }
     ;;
   init)
     expect 2 "--color is required" -- init

@@ -916,8 +916,8 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     put_le(b, 4, 4);
     put_le(b, 0, 4);
     b.insert(b.end(), {0, 0, 0, 0});
-    expect(b, "POINTS 268435456 exceeds the limit 16777216 (ReadLimits::max_points)");
-    Bytes d = text_bytes(fields + "WIDTH 4096\nHEIGHT 4096\nDATA binary_compressed\n");
+    expect(b, "POINTS 268435456 exceeds the limit 8388608 (ReadLimits::max_points)");
+    Bytes d = text_bytes(fields + "WIDTH 2048\nHEIGHT 4096\nDATA binary_compressed\n");
     put_le(d, 4, 4);
     put_le(d, 0, 4);
     d.insert(d.end(), {0, 0, 0, 0});
@@ -927,8 +927,8 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     put_le(c, 12000000, 4);
     c.insert(c.end(), {0, 0, 0, 0});
     expect(c, "4 bytes of LZF data cannot hold 12000000 bytes");
-    expect_text(fields + "WIDTH 4096\nHEIGHT 4096\nDATA binary\n", "binary data has 0 bytes");
-    expect_text(fields + "WIDTH 4096\nHEIGHT 4096\nDATA ascii\n0 0 0\n", "too few for 16777216");
+    expect_text(fields + "WIDTH 2048\nHEIGHT 4096\nDATA binary\n", "binary data has 0 bytes");
+    expect_text(fields + "WIDTH 2048\nHEIGHT 4096\nDATA ascii\n0 0 0\n", "too few for 8388608");
   }
   CHECK_THROWS_WITH(abcm::io::read_pcd<float>("/nonexistent/c.pcd"),
                     Catch::Contains("cannot open"));

@@ -56,6 +56,8 @@ constexpr std::uint64_t max_file_bytes() {
 /// @throws IoError if it cannot be opened or read, or is larger than max_bytes.
 template <class Bytes>
 Bytes read_file_as(const std::string& path, std::uint64_t max_bytes = max_file_bytes()) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a directory, not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError(path, "cannot open the file for reading");
   const std::streamoff size = in.tellg();

@@ -23,7 +23,7 @@ struct ReadLimits {
   /// Bytes of a file, and of any buffer decompressed from it (PCD LZF data, PNG scanlines).
   std::uint64_t max_bytes = std::uint64_t(256) << 20;
   /// Points of a PCD cloud; vertices and triangles of a PLY mesh.
-  std::uint64_t max_points = std::uint64_t(1) << 24;
+  std::uint64_t max_points = std::uint64_t(1) << 23;
   /// Pixels (width x height) of a PNG image.
   std::uint64_t max_pixels = std::uint64_t(1) << 26;
   /// Values (numbers, strings, arrays, objects, ...) of a JSON or YAML document.

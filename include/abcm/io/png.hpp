@@ -280,21 +280,9 @@ class PngInflater {
       if (ended_)
         throw IoError(source_, "truncated PNG image data (the zlib stream ends after " +
                                    std::to_string(zs_.total_out) + " bytes)");
-      if (zs_.avail_in == 0) {
-        if (next_ >= chunks_.idat.size())
-          throw IoError(source_, "truncated PNG image data (" + std::to_string(zs_.total_out) +
-                                     " bytes decompressed)");
-        zs_.next_in = const_cast<Bytef*>(chunks_.idat[next_].first);
-        zs_.avail_in = static_cast<uInt>(chunks_.idat[next_].second);
-        ++next_;
-      }
-      const int ret = inflate(&zs_, Z_NO_FLUSH);
-      if (ret == Z_STREAM_END) {
-        ended_ = true;
-      } else if (ret != Z_OK && ret != Z_BUF_ERROR) {
-        throw IoError(source_, "corrupt PNG image data (zlib: " +
-                                   std::string(zs_.msg ? zs_.msg : "data error") + ")");
-      }
+      if (!step())
+        throw IoError(source_, "truncated PNG image data (" + std::to_string(zs_.total_out) +
+                                   " bytes decompressed)");
     }
   }
 
@@ -304,26 +292,35 @@ class PngInflater {
     while (!ended_) {
       zs_.next_out = extra;
       zs_.avail_out = sizeof(extra);
-      if (zs_.avail_in == 0) {
-        if (next_ >= chunks_.idat.size())
-          throw IoError(source_, "truncated PNG image data (the zlib stream does not end)");
-        zs_.next_in = const_cast<Bytef*>(chunks_.idat[next_].first);
-        zs_.avail_in = static_cast<uInt>(chunks_.idat[next_].second);
-        ++next_;
-      }
-      const int ret = inflate(&zs_, Z_NO_FLUSH);
+      const bool progress = step();
       if (zs_.avail_out != sizeof(extra))
         throw IoError(source_, "PNG image data is longer than the image");
-      if (ret == Z_STREAM_END) {
-        ended_ = true;
-      } else if (ret != Z_OK && ret != Z_BUF_ERROR) {
-        throw IoError(source_, "corrupt PNG image data (zlib: " +
-                                   std::string(zs_.msg ? zs_.msg : "data error") + ")");
-      }
+      if (!progress)
+        throw IoError(source_, "truncated PNG image data (the zlib stream does not end)");
     }
   }
 
  private:
+  // One inflate call, fed with the next IDAT chunk when the input is used up; false when
+  // nothing could be produced (no input left and no output pending).
+  bool step() {
+    if (zs_.avail_in == 0 && next_ < chunks_.idat.size()) {
+      zs_.next_in = const_cast<Bytef*>(chunks_.idat[next_].first);
+      zs_.avail_in = static_cast<uInt>(chunks_.idat[next_].second);
+      ++next_;
+    }
+    const uInt before_out = zs_.avail_out, before_in = zs_.avail_in;
+    const int ret = inflate(&zs_, Z_NO_FLUSH);
+    if (ret == Z_STREAM_END) {
+      ended_ = true;
+      return true;
+    }
+    if (ret != Z_OK && ret != Z_BUF_ERROR)
+      throw IoError(source_, "corrupt PNG image data (zlib: " +
+                                 std::string(zs_.msg ? zs_.msg : "data error") + ")");
+    return zs_.avail_out != before_out || zs_.avail_in != before_in;
+  }
+
   const PngChunks& chunks_;
   const std::string& source_;
   z_stream zs_{};
