@@ -407,9 +407,9 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
   expect(with_chunks({{"IHDR", ihdr_body(0, 5, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "invalid PNG size 0 x 5");
   expect(with_chunks({{"IHDR", ihdr_body(100000, 100000, 16, 6, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "exceeds the limit 67108864 (ReadLimits::max_pixels)");
-  // A size that needs 192 MB of scanlines, with a few bytes of data: refused before allocating.
-  expect(with_chunks({{"IHDR", ihdr_body(8000, 8000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
+         "exceeds the limit 16777216 (ReadLimits::max_pixels)");
+  // A size that needs 48 MB of scanlines, with a few bytes of data: refused before allocating.
+  expect(with_chunks({{"IHDR", ihdr_body(4000, 4000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "compressed bytes cannot hold");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 2, 2)}, {"IDAT", idat}, {"IEND", {}}}),
          "interlace method 2");
@@ -916,8 +916,8 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     put_le(b, 4, 4);
     put_le(b, 0, 4);
     b.insert(b.end(), {0, 0, 0, 0});
-    expect(b, "POINTS 268435456 exceeds the limit 8388608 (ReadLimits::max_points)");
-    Bytes d = text_bytes(fields + "WIDTH 2048\nHEIGHT 4096\nDATA binary_compressed\n");
+    expect(b, "POINTS 268435456 exceeds the limit 4194304 (ReadLimits::max_points)");
+    Bytes d = text_bytes(fields + "WIDTH 2048\nHEIGHT 2048\nDATA binary_compressed\n");
     put_le(d, 4, 4);
     put_le(d, 0, 4);
     d.insert(d.end(), {0, 0, 0, 0});
@@ -927,8 +927,8 @@ TEST_CASE("pcd: malformed files are rejected with a clear error", "[io][pcd]") {
     put_le(c, 12000000, 4);
     c.insert(c.end(), {0, 0, 0, 0});
     expect(c, "4 bytes of LZF data cannot hold 12000000 bytes");
-    expect_text(fields + "WIDTH 2048\nHEIGHT 4096\nDATA binary\n", "binary data has 0 bytes");
-    expect_text(fields + "WIDTH 2048\nHEIGHT 4096\nDATA ascii\n0 0 0\n", "too few for 8388608");
+    expect_text(fields + "WIDTH 2048\nHEIGHT 2048\nDATA binary\n", "binary data has 0 bytes");
+    expect_text(fields + "WIDTH 2048\nHEIGHT 2048\nDATA ascii\n0 0 0\n", "too few for 4194304");
   }
   CHECK_THROWS_WITH(abcm::io::read_pcd<float>("/nonexistent/c.pcd"),
                     Catch::Contains("cannot open"));

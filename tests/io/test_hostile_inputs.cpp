@@ -255,7 +255,7 @@ TEST_CASE("hostile pcd: announced points obey max_points; infinite coordinates f
                              std::string(16, '\0'));
   CHECK_THROWS_WITH(abcm::io::decode_pcd<float>(big.data(), big.size(), "big.pcd"),
                     Catch::Equals("abcm::io: big.pcd: PCD header: POINTS 268435456 exceeds the "
-                                  "limit 8388608 (ReadLimits::max_points)"));
+                                  "limit 4194304 (ReadLimits::max_points)"));
   // A caller's limits: points and decompressed bytes.
   abcm::io::PointCloudf cloud(10, 10);
   cloud.xyz.setZero();

@@ -3,8 +3,9 @@
 /// @brief ReadLimits: the sizes a reader accepts before it allocates, so that a hostile or
 /// corrupt file fails with an abcm::io error instead of exhausting memory, stack or time.
 ///
-/// The defaults keep every reader's peak memory below about 1 GiB and its time linear in
-/// the input; docs/reliability.md lists what each reader allocates per unit of each limit.
+/// The defaults keep every reader's peak memory below about 0.6 GiB and its time linear in
+/// the input (a few seconds at most); docs/reliability.md lists what each reader allocates
+/// per unit of each limit.
 #pragma once
 
 #include <cstdint>
@@ -23,11 +24,11 @@ struct ReadLimits {
   /// Bytes of a file, and of any buffer decompressed from it (PCD LZF data, PNG scanlines).
   std::uint64_t max_bytes = std::uint64_t(256) << 20;
   /// Points of a PCD cloud; vertices and triangles of a PLY mesh.
-  std::uint64_t max_points = std::uint64_t(1) << 23;
+  std::uint64_t max_points = std::uint64_t(1) << 22;
   /// Pixels (width x height) of a PNG image.
-  std::uint64_t max_pixels = std::uint64_t(1) << 26;
+  std::uint64_t max_pixels = std::uint64_t(1) << 24;
   /// Values (numbers, strings, arrays, objects, ...) of a JSON or YAML document.
-  std::uint64_t max_values = std::uint64_t(1) << 22;
+  std::uint64_t max_values = std::uint64_t(1) << 21;
   /// Deepest nesting of JSON or YAML arrays and objects (block and flow collections).
   int max_depth = 512;
 };
