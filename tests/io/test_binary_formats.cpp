@@ -407,9 +407,9 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
   expect(with_chunks({{"IHDR", ihdr_body(0, 5, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "invalid PNG size 0 x 5");
   expect(with_chunks({{"IHDR", ihdr_body(100000, 100000, 16, 6, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "exceeds the limit 16777216 (ReadLimits::max_pixels)");
-  // A size that needs 48 MB of scanlines, with a few bytes of data: refused before allocating.
-  expect(with_chunks({{"IHDR", ihdr_body(4000, 4000, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
+         "exceeds the limit 8388608 (ReadLimits::max_pixels)");
+  // A size that needs 24 MB of scanlines, with a few bytes of data: refused before allocating.
+  expect(with_chunks({{"IHDR", ihdr_body(2800, 2800, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "compressed bytes cannot hold");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 2, 2)}, {"IDAT", idat}, {"IEND", {}}}),
          "interlace method 2");

@@ -210,8 +210,8 @@ TEST_CASE("hostile png: the pixel limit holds before any allocation; low bit dep
                         Catch::Contains("ReadLimits::max_pixels"));
   CHECK_THROWS_AS(abcm::io::decode_png16(huge.data(), huge.size(), "huge.png"), IoError);
   CHECK_THROWS_AS(abcm::io::decode_depth_png<float>(huge.data(), huge.size(), "huge.png"), IoError);
-  // A real 1-bit 4096 x 4096 image (a few KB compressed) decodes, scanline by scanline.
-  const int w = 4096, h = 4096;
+  // A real 1-bit 4096 x 2048 image (a few KB compressed) decodes, scanline by scanline.
+  const int w = 4096, h = 2048;
   Bytes raw;
   raw.reserve(std::size_t(h) * (w / 8 + 1));
   for (int y = 0; y < h; ++y) {
@@ -233,7 +233,7 @@ TEST_CASE("hostile png: the pixel limit holds before any allocation; low bit dep
   ReadLimits limits;
   limits.max_pixels = std::uint64_t(w) * h - 1;
   CHECK_THROWS_WITH(abcm::io::decode_png8(one_bit.data(), one_bit.size(), "bits.png", 0, limits),
-                    Catch::Contains("exceeds the limit 16777215 (ReadLimits::max_pixels)"));
+                    Catch::Contains("exceeds the limit 8388607 (ReadLimits::max_pixels)"));
   // Data beyond the image, and data that stops early.
   raw.push_back(0);
   const Bytes longer = png_of_chunks(

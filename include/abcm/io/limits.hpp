@@ -26,7 +26,7 @@ struct ReadLimits {
   /// Points of a PCD cloud; vertices and triangles of a PLY mesh.
   std::uint64_t max_points = std::uint64_t(1) << 22;
   /// Pixels (width x height) of a PNG image.
-  std::uint64_t max_pixels = std::uint64_t(1) << 24;
+  std::uint64_t max_pixels = std::uint64_t(1) << 23;
   /// Values (numbers, strings, arrays, objects, ...) of a JSON or YAML document.
   std::uint64_t max_values = std::uint64_t(1) << 21;
   /// Deepest nesting of JSON or YAML arrays and objects (block and flow collections).

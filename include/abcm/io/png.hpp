@@ -371,11 +371,18 @@ Image<T> png_decode_image(const PngChunks& d, int channels, const std::string& s
   const int src_bits = palette ? 8 : h.bit_depth;
   const std::uint32_t src_max = (std::uint32_t(1) << src_bits) - 1;
   const std::uint32_t dst_max = (std::uint32_t(1) << bits) - 1;
+  // Rounded rescaling without a division per sample: a table for 1 to 8 source bits, a
+  // division by a constant for 16 to 8 bits.
+  std::array<T, 256> table{};
+  for (std::uint32_t v = 0; src_bits <= 8 && v <= src_max; ++v)
+    table[v] = T((v * dst_max + src_max / 2) / src_max);
   auto scale = [&](std::uint32_t v) -> T {
     if (src_bits == bits) return T(v);
-    return T((v * dst_max + src_max / 2) / src_max);
+    if (src_bits == 16) return T((v * 255u + 32767u) / 65535u);
+    return table[v];
   };
   const bool gray = natural <= 2;
+  const bool direct = !palette && channels == sc;  // no channel conversion
   Image<T> img(h.width, h.height, channels);
   PngInflater z(d, source);
   for (int p = 0; p < n_passes; ++p) {
@@ -390,6 +397,25 @@ Image<T> png_decode_image(const PngChunks& d, int channels, const std::string& s
       png_unfilter_row(cur[0], cur.data() + 1, prev.data() + 1, row_bytes, bpp, source, y);
       const std::uint8_t* row = cur.data() + 1;
       const Index iy = ps.y0 + y * ps.dy;
+      if (direct && ps.dx == 1) {  // same channels, whole rows: samples straight to the image
+        T* out = &img(0, iy);
+        const std::size_t n = std::size_t(pw) * std::size_t(sc);
+        if (h.bit_depth == 16) {
+          for (std::size_t i = 0; i < n; ++i)
+            out[i] = scale(std::uint32_t((row[2 * i] << 8) | row[2 * i + 1]));
+        } else if (h.bit_depth == 8) {
+          for (std::size_t i = 0; i < n; ++i)
+            out[i] = scale(row[i]);
+        } else {
+          const int bd = h.bit_depth, mask = (1 << bd) - 1;
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t bit = i * std::size_t(bd);
+            out[i] = scale(std::uint32_t((row[bit / 8] >> (8 - bd - int(bit % 8))) & mask));
+          }
+        }
+        cur.swap(prev);
+        continue;
+      }
       for (Index x = 0; x < pw; ++x) {
         std::uint32_t v[4] = {0, 0, 0, 0};
         for (int c = 0; c < sc; ++c) {
