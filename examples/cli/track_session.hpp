@@ -18,14 +18,16 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
+
 namespace abcm::cli {
 
 /// @brief The simulated sensor named `name` ("oblique" or "overhead").
-/// @throws std::invalid_argument for another name.
+/// @throws UsageError for another name.
 inline sim::Camera<double> camera_from_name(const std::string& name) {
   if (name == "oblique") return sim::Camera<double>::kinect_oblique();
   if (name == "overhead") return sim::Camera<double>::kinect_above_table();
-  throw std::invalid_argument("unknown camera '" + name + "' (oblique, overhead)");
+  throw UsageError("unknown camera '" + name + "' (oblique, overhead)");
 }
 
 /// Options of one simulated tracking run.
@@ -79,9 +81,9 @@ inline GarmentParameters<double> garment_parameters(const std::string& config) {
     p.abcm = AbcmParameters<double>::without_entanglement_constraints();
     p.abcm.stretch_tolerance = 0.5;
   } else {
-    throw std::invalid_argument("unknown --config '" + config +
-                                "' (constrained, unconstrained, no-entanglement, stretch, "
-                                "stretch-no-entanglement)");
+    throw UsageError("unknown --config '" + config +
+                     "' (constrained, unconstrained, no-entanglement, stretch, "
+                     "stretch-no-entanglement)");
   }
   return p;
 }
@@ -329,7 +331,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   std::vector<double> tail_error(n_open, 0.0);
   std::vector<int> tail_count(n_open, 0);
   if (opt.grasp != "known" && opt.grasp != "unknown")
-    throw std::invalid_argument("unknown --grasp '" + opt.grasp + "' (known, unknown)");
+    throw UsageError("unknown --grasp '" + opt.grasp + "' (known, unknown)");
   const bool grasp_known = opt.grasp == "known";
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
