@@ -21,7 +21,7 @@ const char* kUsage =
     "usage: abcm track --garment CATEGORY --scenario NAME [--seed S] [--frames N]\n"
     "                  [--occlusion FRACTION] [--config CONFIG] [--points N] [--no-noise]\n"
     "                  [--camera overhead|oblique | --cameras overhead,oblique]\n"
-    "                  [--grasp known|unknown] [--no-hand]\n"
+    "                  [--grasp known|unknown] [--grasp-carry METRES] [--no-hand]\n"
     "                  [--out metrics.json]\n"
     "       abcm track --clouds DIR --model model.json [--out result.json]\n"
     "CONFIG: constrained (default), unconstrained, no-entanglement, stretch,\n"
@@ -31,6 +31,8 @@ const char* kUsage =
     "        --cameras: several simulated Kinects at once, their edges fused by the tracker.\n"
     "        --grasp known: the tracker is given the hand's pose (a robot's forward\n"
     "        kinematics) and holds the model at the grasp; unknown (default): a human hand.\n"
+    "        --grasp-carry L: with a known grasp, the model's cloth near the fingers moves\n"
+    "        with them, weighted exp(-d^2 / 2 L^2) (default 0: off).\n"
     "        --no-hand: do not render the hand and arm (rendered by default).\n"
     "        model.json: {\"category\", \"entry\",\n"
     "        \"center\": [x,y,z], \"openings\": [{\"name\", \"points\": [[x..],[y..],[z..]]}],\n"
@@ -113,7 +115,7 @@ int run_track(const std::vector<std::string>& args) {
   parser.value("--points", opt.points).flag("--no-noise", opt.noise, false);
   std::string cameras;
   parser.value("--camera", opt.camera).value("--cameras", cameras).value("--grasp", opt.grasp);
-  parser.flag("--no-hand", opt.show_hand, false);
+  parser.flag("--no-hand", opt.show_hand, false).value("--grasp-carry", opt.grasp_carry);
   parser.value("--out", out).value("--clouds", clouds).value("--model", model);
   if (!parser.parse(args)) return 0;
   try {
