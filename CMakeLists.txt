@@ -23,12 +23,15 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)  # abcm::io: PNG
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)  # abcm::perception: worker threads
+find_package(ZLIB REQUIRED)     # abcm::io: PNG
 
 # ---------------------------------------------------------------------------
-# Header-only layers (see DESIGN.md "Layers"). Each is an INTERFACE target and
-# a find_package component; arrows point down only.
+# Header-only layers (see docs/user-guide.md "Layers"). Each is an INTERFACE target, a
+# find_package component with its own export set (so that the installed package looks for a
+# component's dependencies only when that component is asked for) and a pkg-config module.
+# Arrows point down only.
 # ---------------------------------------------------------------------------
 add_library(abcm INTERFACE)
 add_library(abcm::abcm ALIAS abcm)
@@ -38,41 +41,34 @@ target_include_directories(abcm INTERFACE
 target_compile_features(abcm INTERFACE cxx_std_17)
 target_link_libraries(abcm INTERFACE Eigen3::Eigen)
 
-set(ABCM_LAYERS io sim perception init robot)
-foreach(layer IN LISTS ABCM_LAYERS)
-  add_library(abcm_${layer} INTERFACE)
-  add_library(abcm::${layer} ALIAS abcm_${layer})
-  set_target_properties(abcm_${layer} PROPERTIES EXPORT_NAME ${layer})
+# Components in dependency order. Adapters (opencv, pcl) are header-only bridges to third-party
+# types; their third-party targets are attached by the package configuration (and below for the
+# build tree) because the consumer may already have found them its own way.
+set(ABCM_COMPONENTS io sim perception init robot opencv pcl)
+foreach(comp IN LISTS ABCM_COMPONENTS)
+  add_library(abcm_${comp} INTERFACE)
+  add_library(abcm::${comp} ALIAS abcm_${comp})
+  set_target_properties(abcm_${comp} PROPERTIES EXPORT_NAME ${comp})
 endforeach()
 target_link_libraries(abcm_io INTERFACE abcm ZLIB::ZLIB)
 target_link_libraries(abcm_sim INTERFACE abcm abcm_io)
-# Shipped garment templates (share/abcm/templates): the source tree in a build tree, the
-# installed copy after install; the environment variable ABCM_TEMPLATE_DIR overrides both.
-target_compile_definitions(abcm_sim INTERFACE
-  $<BUILD_INTERFACE:ABCM_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/share/abcm/templates">
-  $<INSTALL_INTERFACE:ABCM_TEMPLATE_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/abcm/templates">)
-target_link_libraries(abcm_perception INTERFACE abcm)
+target_link_libraries(abcm_perception INTERFACE abcm Threads::Threads)
 target_link_libraries(abcm_init INTERFACE abcm)
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
+target_link_libraries(abcm_opencv INTERFACE abcm)
+target_link_libraries(abcm_pcl INTERFACE abcm)
 
-# ---------------------------------------------------------------------------
-# Install and export.
-# ---------------------------------------------------------------------------
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS abcm abcm_io abcm_sim abcm_perception abcm_init abcm_robot
-        EXPORT abcmTargets)
-set(ABCM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/abcm)
-install(EXPORT abcmTargets NAMESPACE abcm:: DESTINATION ${ABCM_CMAKE_DIR})
-configure_package_config_file(cmake/abcmConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/abcmConfig.cmake INSTALL_DESTINATION ${ABCM_CMAKE_DIR})
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/abcmConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES ${PROJECT_BINARY_DIR}/abcmConfig.cmake
-              ${PROJECT_BINARY_DIR}/abcmConfigVersion.cmake
-        DESTINATION ${ABCM_CMAKE_DIR})
-if(EXISTS ${PROJECT_SOURCE_DIR}/share/abcm)
-  install(DIRECTORY share/abcm/ DESTINATION ${CMAKE_INSTALL_DATADIR}/abcm)
-endif()
+# Shipped garment templates (share/abcm/templates). No compile definition leaks into consumers:
+# the path lives in a generated header, <abcm/sim/data_directory.hpp>, that points to the
+# source tree in a build tree and is written with the final prefix at install time.
+set(ABCM_GENERATED_INCLUDE ${PROJECT_BINARY_DIR}/generated/include)
+set(ABCM_DATA_DIR_HEADER_IN ${PROJECT_SOURCE_DIR}/cmake/data_directory.hpp.in)
+set(ABCM_TEMPLATE_DIR_VALUE ${PROJECT_SOURCE_DIR}/share/abcm/templates)
+configure_file(${ABCM_DATA_DIR_HEADER_IN} ${ABCM_GENERATED_INCLUDE}/abcm/sim/data_directory.hpp
+               @ONLY)
+target_include_directories(abcm_sim INTERFACE $<BUILD_INTERFACE:${ABCM_GENERATED_INCLUDE}>)
+
+include(abcmPackaging)
 
 # ---------------------------------------------------------------------------
 # Project-internal targets.

@@ -31,22 +31,54 @@ foreach(label core writhe skeleton io sim perception init robot)
   catch_discover_tests(${_exe} TEST_PREFIX "${label}:" PROPERTIES LABELS ${label})
 endforeach()
 
-# find_package consumption: install into a temporary prefix, then configure and
-# build a separate project that only says find_package(abcm REQUIRED).
+# Packaging (label `package`): install into a temporary prefix, then configure, build and run a
+# separate project (tests/consumer) against it with find_package(abcm); the same against the
+# build tree, the Eigen-only core with ZLIB made unfindable, pkg-config, and the Debian package
+# from CPack (unpacked, not installed: .ci/deb-install installs it for real).
+set(_consumer_src ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 set(_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix)
-set(_consumer_build ${CMAKE_CURRENT_BINARY_DIR}/consumer-build)
+set(_deb_root ${CMAKE_CURRENT_BINARY_DIR}/consumer-deb)
 add_test(NAME package:install
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_prefix})
-add_test(NAME package:consumer_configure
-  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${_consumer_build}
-          -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
-          -DCMAKE_BUILD_TYPE=Release)
-add_test(NAME package:consumer_build COMMAND ${CMAKE_COMMAND} --build ${_consumer_build})
-add_test(NAME package:consumer_run COMMAND ${_consumer_build}/abcm_consumer)
-set_tests_properties(package:install PROPERTIES FIXTURES_SETUP abcm_installed LABELS "core;package")
-set_tests_properties(package:consumer_configure PROPERTIES FIXTURES_REQUIRED abcm_installed
-  FIXTURES_SETUP abcm_consumer_configured LABELS "core;package")
-set_tests_properties(package:consumer_build PROPERTIES FIXTURES_REQUIRED abcm_consumer_configured
-  FIXTURES_SETUP abcm_consumer_built LABELS "core;package")
-set_tests_properties(package:consumer_run PROPERTIES FIXTURES_REQUIRED abcm_consumer_built
+set_tests_properties(package:install PROPERTIES FIXTURES_SETUP abcm_installed
   LABELS "core;package")
+add_test(NAME package:deb
+  COMMAND ${CMAKE_COMMAND} -DCPACK=${CMAKE_CPACK_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DOUT=${_deb_root}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/unpack_deb.cmake)
+set_tests_properties(package:deb PROPERTIES FIXTURES_SETUP abcm_deb LABELS "core;package")
+
+# abcm_consumer_test(<name> <fixture> <env> <configure args>...): configure, build, run.
+function(abcm_consumer_test name fixture env)
+  set(_build ${CMAKE_CURRENT_BINARY_DIR}/consumer-${name})
+  add_test(NAME package:${name}_configure
+    COMMAND ${CMAKE_COMMAND} -S ${_consumer_src} -B ${_build}
+            -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release ${ARGN})
+  add_test(NAME package:${name}_build COMMAND ${CMAKE_COMMAND} --build ${_build})
+  add_test(NAME package:${name}_run COMMAND ${_build}/abcm_consumer)
+  set_tests_properties(package:${name}_configure PROPERTIES FIXTURES_REQUIRED "${fixture}"
+    FIXTURES_SETUP abcm_${name}_configured LABELS "core;package")
+  set_tests_properties(package:${name}_build PROPERTIES FIXTURES_REQUIRED abcm_${name}_configured
+    FIXTURES_SETUP abcm_${name}_built LABELS "core;package")
+  set_tests_properties(package:${name}_run PROPERTIES FIXTURES_REQUIRED abcm_${name}_built
+    LABELS "core;package" ENVIRONMENT "${env}")
+endfunction()
+abcm_consumer_test(consumer abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix})
+abcm_consumer_test(core_without_zlib abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix}
+                   -DABCM_CONSUMER_CORE_ONLY=ON -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON)
+abcm_consumer_test(build_tree "" "" -Dabcm_DIR=${PROJECT_BINARY_DIR})
+abcm_consumer_test(deb abcm_deb "ABCM_TEMPLATE_DIR=${_deb_root}/usr/share/abcm/templates"
+                   -DCMAKE_PREFIX_PATH=${_deb_root}/usr)
+
+# pkg-config: the same consumer compiled by hand from the installed .pc files.
+find_program(ABCM_PKG_CONFIG pkg-config)
+if(ABCM_PKG_CONFIG)
+  add_test(NAME package:pkgconfig
+    COMMAND sh -c "set -e; export PKG_CONFIG_PATH='${_prefix}/share/pkgconfig'; \
+                   ${CMAKE_CXX_COMPILER} -std=c++17 -O1 -o '${CMAKE_CURRENT_BINARY_DIR}/consumer-pc' \
+                   '${_consumer_src}/main.cpp' \
+                   $(${ABCM_PKG_CONFIG} --cflags --libs abcm-robot abcm-sim abcm-init); \
+                   '${CMAKE_CURRENT_BINARY_DIR}/consumer-pc'")
+  set_tests_properties(package:pkgconfig PROPERTIES FIXTURES_REQUIRED abcm_installed
+    LABELS "core;package")
+endif()

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Uses the stable names of DESIGN.md ("Stable names") through find_package(abcm):
+// Uses the stable names (docs/integration.md) through find_package(abcm):
 // every umbrella header and the documented free functions.
 #include <abcm/abcm.hpp>
 #include <abcm/init.hpp>
@@ -29,7 +29,12 @@ int main() {
   const auto match = abcm::turning_function_distance(square, rotated);
   std::printf("L = %.6f  S = %.6f  n_z = %.6f  Wr = %.2e  |dWr| = %.2e  turning = %.2e\n", length,
               s, normal.z(), wr, grad.norm(), match.distance);
-  const bool ok = s > 0.99 && normal.z() > 0.0 && std::abs(length - 0.2 * EIGEN_PI) < 5e-3 &&
+  // The shipped templates are found where this copy of abcm was installed (no macro needed).
+  const auto pants = abcm::sim::load_shipped_template<double>("pants", "adult");
+  std::printf("templates: %s (pants outline: %d vertices)\n",
+              abcm::sim::template_directory().c_str(), static_cast<int>(pants.outline.cols()));
+  const bool ok = pants.outline.cols() > 3 && abcm::sim::template_problem(pants).empty() &&
+                  s > 0.99 && normal.z() > 0.0 && std::abs(length - 0.2 * EIGEN_PI) < 5e-3 &&
                   std::abs(wr) < 1e-9 && grad.allFinite() && match.distance < 1e-6;
   return ok ? 0 : 1;
 }

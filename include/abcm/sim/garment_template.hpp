@@ -18,6 +18,9 @@
 #include <vector>
 
 #include "../core/config.hpp"
+#if __has_include(<abcm/sim/data_directory.hpp>)
+#include <abcm/sim/data_directory.hpp>
+#endif
 
 namespace abcm::sim {
 
@@ -241,14 +244,15 @@ GarmentTemplate<Scalar> vary_template(const GarmentTemplate<Scalar>& t, std::uin
 
 /// @brief The directory holding the shipped templates.
 ///
-/// Looks, in order, at the environment variable `ABCM_TEMPLATE_DIR`, the compile definition
-/// `ABCM_TEMPLATE_DIR` (set by the abcm::sim CMake target: the source tree's
-/// share/abcm/templates in a build tree, `<prefix>/share/abcm/templates` once installed), and
-/// finally the relative path "share/abcm/templates".
+/// Looks, in order, at the environment variable `ABCM_TEMPLATE_DIR`, the generated header
+/// <abcm/sim/data_directory.hpp> (reached through the abcm::sim CMake target or the abcm-sim
+/// pkg-config module: the source tree's share/abcm/templates in a build tree,
+/// `<prefix>/share/abcm/templates` once installed), and finally the relative path
+/// "share/abcm/templates" (headers used without abcm's build files).
 inline std::string template_directory() {
   if (const char* env = std::getenv("ABCM_TEMPLATE_DIR"); env && *env) return env;
-#ifdef ABCM_TEMPLATE_DIR
-  return ABCM_TEMPLATE_DIR;
+#if __has_include(<abcm/sim/data_directory.hpp>)
+  return detail::kInstalledTemplateDirectory;
 #else
   return "share/abcm/templates";
 #endif

@@ -22,7 +22,7 @@ Scalar planarity_bound(Scalar arc_length, Scalar k_pl) {
 /// 0 \f$ (Eq. 15) over the `count` consecutive particles from `first`, with \f$ n_p \f$ the
 /// shoelace normal (Eq. 14) and \f$ m_p \f$ the mean point.
 ///
-/// Gradient (Eq. 16-19 in the simplified form of DESIGN.md): with
+/// Gradient (Eq. 16-19 in the simplified form of docs/equations.md): with
 /// \f$ s_i = \hat n_p^T (p_i - m_p) \f$, \f$ v = \sum_i s_i (p_i - m_p) \f$,
 /// \f$ u = (I - \hat n_p \hat n_p^T) v / |n_p| \f$ and \f$ c_j = p_{j-1} - p_{j+1} \f$,
 /// \f$ \nabla_{p_j} C_4 = \frac{2}{N} (u \times c_j + s_j \hat n_p) \f$; O(N) for all points.
@@ -120,7 +120,7 @@ struct PlanarityConstraint {
     Scalar mean_sq{0};     // (1/N) sum_i s_i^2
     Scalar two_over_n{0};  // 2 / N
 
-    // (2/N) (u x c_j + s_j nh), c_j = p_{j-1} - p_{j+1} (DESIGN.md form of Eq. 16-19).
+    // (2/N) (u x c_j + s_j nh), c_j = p_{j-1} - p_{j+1} (docs/equations.md form of Eq. 16-19).
     template <class A, class B, class C>
     Vec3<Scalar> gradient(const A& prev, const B& cur, const C& next) const {
       const Vec3<Scalar> cj = prev - next;

@@ -109,8 +109,8 @@ struct GarmentGeometry {
   std::vector<Points3<Scalar>> branches;
 };
 
-/// @brief All parameters of a garment model (DESIGN.md: k_s, k_Pl, d_Wr, stretch
-/// tolerance, phi_Al, strengths).
+/// @brief All parameters of a garment model (docs/garments.md "Parameters": k_s, k_Pl, d_Wr,
+/// stretch tolerance, phi_Al, strengths).
 template <class Scalar>
 struct GarmentParameters {
   AbcmParameters<Scalar> abcm;               ///< ABCM constraints of every opening (Sec. IV)
