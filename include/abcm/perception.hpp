@@ -5,6 +5,7 @@
 #pragma once
 
 #include "abcm.hpp"
+#include "perception/cloud_traits.hpp"
 #include "perception/edges.hpp"
 #include "perception/metrics.hpp"
 #include "perception/organized_cloud.hpp"

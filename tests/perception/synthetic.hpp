@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Synthetic organized clouds ray-cast from a few analytic shapes, for the perception
-// tests and benchmarks (independent of abcm/sim, so the algorithms are checked alone).
+// Synthetic organized clouds ray-cast from a few analytic shapes and a one-opening garment,
+// for the perception tests and benchmarks (independent of abcm/sim, so the algorithms are
+// checked alone).
 #pragma once
 
+#include <abcm/core/models/garment.hpp>
 #include <abcm/perception/organized_cloud.hpp>
 #include <cmath>
 #include <limits>
@@ -49,6 +51,29 @@ inline Eigen::Matrix<float, 3, Eigen::Dynamic> render(
       xyz.col(i) = (z * d).cast<float>();
     }
   return xyz;
+}
+
+/// N points of a circle of radius r centred at c in the plane z = c.z.
+inline abcm::Points3<double> circle(int n, double r, const Eigen::Vector3d& c) {
+  abcm::Points3<double> P(3, n);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * EIGEN_PI * i / n;
+    P.col(i) = c + Eigen::Vector3d(r * std::cos(t), r * std::sin(t), 0.0);
+  }
+  return P;
+}
+
+/// A one-opening garment (a cap rim) of radius r centred at c, in the camera frame.
+inline abcm::Garment<double> rim_garment(double r, const Eigen::Vector3d& c) {
+  abcm::GarmentGeometry<double> g;
+  g.category = abcm::GarmentCategory::Cap;
+  g.openings.push_back({"rim", circle(32, r, c)});
+  g.entry = 0;
+  g.center = c + Eigen::Vector3d(0, 0, 0.1);  // the crown, behind the rim seen from the camera
+  abcm::Points3<double> branch(3, 1);
+  branch.col(0) = c;
+  g.branches.push_back(branch);
+  return abcm::Garment<double>(g);
 }
 
 }  // namespace abcm_test

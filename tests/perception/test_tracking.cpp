@@ -59,16 +59,10 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
 
-namespace {
+using abcm_test::circle;
+using abcm_test::rim_garment;
 
-abcm::Points3<double> circle(int n, double r, const Eigen::Vector3d& c) {
-  abcm::Points3<double> P(3, n);
-  for (int i = 0; i < n; ++i) {
-    const double t = 2 * EIGEN_PI * i / n;
-    P.col(i) = c + Eigen::Vector3d(r * std::cos(t), r * std::sin(t), 0.0);
-  }
-  return P;
-}
+namespace {
 
 abcm::Points3<double> ellipse(int n, double a, double b) {
   abcm::Points3<double> P(3, n);
@@ -77,19 +71,6 @@ abcm::Points3<double> ellipse(int n, double a, double b) {
     P.col(i) << a * std::cos(t), b * std::sin(t), 0.02 * std::sin(3 * t);
   }
   return P;
-}
-
-// A one-opening garment (a cap rim) of radius r centred at c, in the camera frame.
-abcm::Garment<double> rim_garment(double r, const Eigen::Vector3d& c) {
-  abcm::GarmentGeometry<double> g;
-  g.category = abcm::GarmentCategory::Cap;
-  g.openings.push_back({"rim", circle(32, r, c)});
-  g.entry = 0;
-  g.center = c + Eigen::Vector3d(0, 0, 0.1);  // the crown, behind the rim seen from the camera
-  abcm::Points3<double> branch(3, 1);
-  branch.col(0) = c;
-  g.branches.push_back(branch);
-  return abcm::Garment<double>(g);
 }
 
 }  // namespace

@@ -176,7 +176,8 @@ class EdgeDetector {
   /// @param intrinsics the camera (its focal length converts metric radii to pixels).
   template <class Cloud>
   void detect(const Cloud& cloud, const PinholeIntrinsics<Scalar>& intrinsics) {
-    PixelRect all{0, 0, int(cloud.width()), int(cloud.height())};
+    static_assert(check_cloud<Cloud>());
+    PixelRect all{0, 0, int(cloud_width(cloud)), int(cloud_height(cloud))};
     detect(cloud, intrinsics, &all, 1);
   }
 
@@ -186,10 +187,11 @@ class EdgeDetector {
   template <class Cloud>
   void detect(const Cloud& cloud, const PinholeIntrinsics<Scalar>& intrinsics,
               const PixelRect* rects, std::size_t count) {
+    static_assert(check_cloud<Cloud>());
     if (!(intrinsics.fx > Scalar(0)) || !(intrinsics.fy > Scalar(0)))
       throw std::invalid_argument(
           "abcm::perception::EdgeDetector::detect: focal lengths must be > 0");
-    resize(cloud.width(), cloud.height());
+    resize(cloud_width(cloud), cloud_height(cloud));
     focal_ = Real(Scalar(0.5) * (intrinsics.fx + intrinsics.fy));
     inv_focal_ = Real(1) / focal_;
     rect_count_ = 0;
@@ -373,11 +375,11 @@ class EdgeDetector {
   template <class Cloud>
   void fetch_row(const Cloud& cloud, Scratch& s, int y, int fx0, int fx1, int hx0, int hx1) {
     Real *rx = ring(s.rx, y), *ry = ring(s.ry, y), *rz = ring(s.rz, y);
-    if constexpr (std::is_same_v<Cloud, OrganizedCloud<Scalar>>) {
+    if constexpr (detail::is_organized_cloud_view<Cloud>::value) {  // strided memory, any scalar
       Kernels::fetch(cloud.data(0, y), std::ptrdiff_t(cloud.point_stride()), rx, ry, rz, fx0, fx1);
     } else {
       for (int x = fx0; x < fx1; ++x) {
-        const Vec3<Scalar> q = cloud.point(x, y);
+        const Eigen::Matrix<Real, 3, 1> q = cloud_point<Real>(cloud, x, y);
         const Real px = Real(q(0)), py = Real(q(1)), pz = Real(q(2));
         const bool ok = std::isfinite(px) && std::isfinite(py) && pz > Real(0) && std::isfinite(pz);
         rx[x] = ok ? px : nan();

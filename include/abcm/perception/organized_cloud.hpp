@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "../core/config.hpp"
+#include "cloud_traits.hpp"
 
 namespace abcm::perception {
 
@@ -140,6 +141,15 @@ class OrganizedCloud {
   Index rgb_offset_[3] = {0, 1, 2};
 };
 
+namespace detail {
+/// Is `Cloud` an OrganizedCloud view (of any scalar)? Such clouds are read row by row from
+/// their strided memory.
+template <class Cloud>
+struct is_organized_cloud_view : std::false_type {};
+template <class S>
+struct is_organized_cloud_view<OrganizedCloud<S>> : std::true_type {};
+}  // namespace detail
+
 /// @brief An organized cloud given as a depth image and pinhole intrinsics, viewing the
 /// user's depth buffer: points are computed on access, nothing is copied.
 /// @tparam Scalar output scalar; @tparam Depth pixel type (e.g. `std::uint16_t`, `float`).
@@ -197,16 +207,18 @@ class DepthImageCloud {
 /// over a grid of valid points.
 /// @throws std::invalid_argument when fewer than 16 valid, well-spread points exist.
 template <class Cloud>
-PinholeIntrinsics<typename Cloud::Scalar> estimate_intrinsics(const Cloud& cloud) {
-  using S = typename Cloud::Scalar;
+PinholeIntrinsics<cloud_scalar_t<Cloud>> estimate_intrinsics(const Cloud& cloud) {
+  static_assert(check_cloud<Cloud>());
+  using S = cloud_scalar_t<Cloud>;
   Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
   Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
   int count = 0;
-  const Index step = std::max<Index>(1, std::min(cloud.width(), cloud.height()) / 64);
-  for (Index v = 0; v < cloud.height(); v += step)
-    for (Index u = 0; u < cloud.width(); u += step) {
-      if (!cloud.valid(u, v)) continue;
-      const Vec3<S> p = cloud.point(u, v);
+  const Index W = cloud_width(cloud), H = cloud_height(cloud);
+  const Index step = std::max<Index>(1, std::min(W, H) / 64);
+  for (Index v = 0; v < H; v += step)
+    for (Index u = 0; u < W; u += step) {
+      const Vec3<S> p = cloud_point<S>(cloud, u, v);
+      if (!p.allFinite() || !(p(2) > S(0))) continue;
       const double a = double(p(0)) / double(p(2)), b = double(p(1)) / double(p(2));
       Au += Eigen::Vector2d(a, 1) * Eigen::RowVector2d(a, 1);
       bu += Eigen::Vector2d(a, 1) * double(u);

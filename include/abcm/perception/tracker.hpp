@@ -152,7 +152,9 @@ class Tracker {
   const FrameDiagnostics<Scalar>& diagnostics() const { return diag_; }
 
   /// @brief One tracking step of `garment` with the organized cloud of the current frame.
-  /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, ...).
+  /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, any type of
+  ///        the cloud concept of cloud_traits.hpp), of float or double points whatever
+  ///        `Scalar` is.
   /// @param foreign optional width x height mask (row-major, non-zero = another object, e.g.
   ///        the robot's own arm rendered from its kinematics, or a skin-colour segmentation).
   ///        With a mask, only masked pixels in front of a model point occlude it, so the
@@ -161,6 +163,7 @@ class Tracker {
   template <class Cloud>
   const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud,
                                         const std::uint8_t* foreign = nullptr) {
+    static_assert(check_cloud<Cloud>());
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     const std::size_t n_open = std::size_t(garment.opening_count());
@@ -180,7 +183,7 @@ class Tracker {
       }
     diag_.occluded_openings = 0;
     const auto& K = settings_.intrinsics;
-    const int W = int(cloud.width()), H = int(cloud.height());
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud));
 
     // 1. regions of interest and on-off occlusion
     for (std::size_t k = 0; k < n_open; ++k) {
@@ -201,7 +204,7 @@ class Tracker {
         zmin = std::min(zmin, pc(2));
         const int ui = int(std::lround(u)), vi = int(std::lround(v));
         if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
-        const Scalar zo = Scalar(cloud.point(ui, vi)(2));
+        const Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
         if (foreign && !foreign[std::size_t(vi) * std::size_t(W) + std::size_t(ui)]) continue;
         if (zo > Scalar(0) && zo < pc(2) - settings_.occlusion_margin) ++in_front;
       }
@@ -339,7 +342,8 @@ class Tracker {
   template <class DP, class Cloud>
   int free_space_step(Eigen::MatrixBase<DP>& P, const Cloud& cloud, const int* edge_counts) const {
     const auto& K = settings_.intrinsics;
-    const int W = int(cloud.width()), H = int(cloud.height()), r = settings_.free_space_window;
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)),
+              r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;
@@ -353,7 +357,7 @@ class Tracker {
       bool through = true;
       for (int y = vi - r; y <= vi + r && through; ++y)
         for (int x = ui - r; x <= ui + r; ++x) {
-          const Scalar z = Scalar(cloud.point(x, y)(2));
+          const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
           if (!(z > pc(2) + settings_.free_space_margin)) {  // NaN (no depth) vetoes too
             through = false;
             break;

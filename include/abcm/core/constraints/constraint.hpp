@@ -79,6 +79,11 @@ struct ConstraintSettings {
   /// multiplier per constraint and solve() call, and the result is independent of
   /// the iteration count.
   Scalar compliance = Scalar(0);
+  /// The same settings in scalar `Other`.
+  template <class Other>
+  ConstraintSettings<Other> cast() const {
+    return {Other(strength), Other(compliance)};
+  }
 };
 
 /// @brief Amount by which a constraint value `c` of the given kind is violated (>= 0).

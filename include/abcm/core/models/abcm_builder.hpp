@@ -47,6 +47,28 @@ struct AbcmParameters {
   ConstraintSettings<Scalar> planarity_settings;     ///< strength / compliance of C4
   ConstraintSettings<Scalar> writhe_settings;        ///< strength / compliance of C3
 
+  /// The same parameters in scalar `Other`.
+  template <class Other>
+  AbcmParameters<Other> cast() const {
+    AbcmParameters<Other> p;
+    p.smoothness = Other(smoothness);
+    p.planarity = Other(planarity);
+    p.stretch_tolerance = Other(stretch_tolerance);
+    p.max_writhe = Other(max_writhe);
+    p.min_distance_factor = Other(min_distance_factor);
+    p.use_distance = use_distance;
+    p.use_angle = use_angle;
+    p.use_min_distance = use_min_distance;
+    p.use_planarity = use_planarity;
+    p.use_writhe = use_writhe;
+    p.distance_settings = distance_settings.template cast<Other>();
+    p.angle_settings = angle_settings.template cast<Other>();
+    p.min_distance_settings = min_distance_settings.template cast<Other>();
+    p.planarity_settings = planarity_settings.template cast<Other>();
+    p.writhe_settings = writhe_settings.template cast<Other>();
+    return p;
+  }
+
   /// An unconstrained model (Fig. 6a, red): no constraint at all.
   static AbcmParameters unconstrained() {
     AbcmParameters p;

@@ -93,6 +93,12 @@ template <class Scalar>
 struct OpeningGeometry {
   std::string name;      ///< unique name, e.g. "waist", "left_leg"
   Points3<Scalar> loop;  ///< 3 x N closed chain, N >= 3 (reoriented to point into the garment)
+
+  /// The same opening in scalar `Other` (points converted).
+  template <class Other>
+  OpeningGeometry<Other> cast() const {
+    return {name, loop.template cast<Other>()};
+  }
 };
 
 /// @brief Everything that defines a garment model's shape: openings, entry opening and
@@ -107,6 +113,21 @@ struct GarmentGeometry {
   /// One branch per opening (same order): a 3 x K path, K >= 1, from the point next to the
   /// central point out to the end point attached to the opening (normally its centre).
   std::vector<Points3<Scalar>> branches;
+
+  /// @brief The same geometry in scalar `Other` (e.g. the `GarmentGeometry<double>` of an
+  /// initialiser for a `Garment<float>`): every point converted, names and indices kept.
+  template <class Other>
+  GarmentGeometry<Other> cast() const {
+    GarmentGeometry<Other> g;
+    g.category = category;
+    for (const auto& o : openings)
+      g.openings.push_back(o.template cast<Other>());
+    g.entry = entry;
+    g.center = center.template cast<Other>();
+    for (const auto& b : branches)
+      g.branches.push_back(b.template cast<Other>());
+    return g;
+  }
 };
 
 /// @brief All parameters of a garment model (docs/garments.md "Parameters": k_s, k_Pl, d_Wr,
@@ -123,6 +144,19 @@ struct GarmentParameters {
   /// rigid motion of the openings moves the skeleton rigidly; the constraints then only
   /// correct deformations. false: the skeleton follows by constraint projection alone (Sec. V).
   bool predict_skeleton = true;
+
+  /// The same parameters in scalar `Other`.
+  template <class Other>
+  GarmentParameters<Other> cast() const {
+    GarmentParameters<Other> p;
+    p.abcm = abcm.template cast<Other>();
+    p.skeleton = skeleton.template cast<Other>();
+    p.attachment = attachment.template cast<Other>();
+    p.boundary_inverse_mass = Other(boundary_inverse_mass);
+    p.skeleton_inverse_mass = Other(skeleton_inverse_mass);
+    p.predict_skeleton = predict_skeleton;
+    return p;
+  }
 };
 
 /// An opening of a built Garment: its name and its boundary component (a view).
@@ -159,6 +193,30 @@ class Garment {
   /// parameter is out of range.
   explicit Garment(const GarmentGeometry<Scalar>& geometry,
                    const GarmentParameters<Scalar>& params = {})
+      : Garment(geometry, params, true) {}
+
+  /// @brief This garment in scalar `Other` (e.g. a `Garment<float>` of a `Garment<double>`
+  /// from the initialiser): the same openings, skeleton, parameters, current positions,
+  /// inverse masses (pinned grasp points stay pinned) and rest lengths and angles (those of
+  /// construction or of the last rebuild_constraints()), each value converted; the particle
+  /// order is kept, so store indices carry over.
+  template <class Other>
+  Garment<Other> cast() const {
+    Garment<Other> out(geometry_at(rest_).template cast<Other>(), params_.template cast<Other>(),
+                       false);
+    out.store_.positions() = store_.positions().template cast<Other>();
+    out.store_.inverse_masses() = store_.inverse_masses().template cast<Other>();
+    out.reference_ = reference_.template cast<Other>();
+    return out;
+  }
+
+ private:
+  template <class>
+  friend class Garment;
+  // orient: orient each opening into the garment (the public constructor); false keeps the
+  // given order (cast(), whose geometry is already oriented).
+  Garment(const GarmentGeometry<Scalar>& geometry, const GarmentParameters<Scalar>& params,
+          bool orient)
       : category_(geometry.category), entry_(geometry.entry), params_(params) {
     const std::size_t n = geometry.openings.size();
     if (n == 0) throw std::invalid_argument("abcm::Garment: a garment needs at least one opening");
@@ -187,9 +245,9 @@ class Garment {
       const Vec3<Scalar> end = branch.col(c - 1);
       const Vec3<Scalar> inner = c >= 2 ? Vec3<Scalar>(branch.col(c - 2)) : geometry.center;
       const auto& o = geometry.openings[k];
-      GarmentOpening opening{o.name,
-                             add_boundary_component(store_, o.loop, Vec3<Scalar>(inner - end),
-                                                    params.boundary_inverse_mass)};
+      const Vec3<Scalar> into = orient ? Vec3<Scalar>(inner - end) : Vec3<Scalar>::Zero();
+      GarmentOpening opening{
+          o.name, add_boundary_component(store_, o.loop, into, params.boundary_inverse_mass)};
       openings_.push_back(std::move(opening));
     }
     skeleton_ =
@@ -199,6 +257,7 @@ class Garment {
     rebuild_constraints();
   }
 
+ public:
   /// The garment category.
   GarmentCategory category() const { return category_; }
   /// Number of openings (boundary components).
@@ -315,6 +374,7 @@ class Garment {
                                  params_.attachment);
     solver_ = std::move(s);
     reference_ = store_.positions();
+    rest_ = store_.positions();
   }
   /// Replaces the parameters and rebuilds the constraints from the current positions.
   /// @throws std::invalid_argument for parameters out of range (the model is then unchanged).
@@ -330,20 +390,22 @@ class Garment {
   }
 
   /// The current state as a geometry (openings as stored, i.e. oriented into the garment).
-  GarmentGeometry<Scalar> geometry() const {
+  GarmentGeometry<Scalar> geometry() const { return geometry_at(store_.positions()); }
+
+ private:
+  // The geometry of this garment's layout at positions x (the store's or rest_).
+  GarmentGeometry<Scalar> geometry_at(const Points3<Scalar>& x) const {
     GarmentGeometry<Scalar> g;
     g.category = category_;
     g.entry = entry_;
-    g.center = center();
+    g.center = x.col(skeleton_.center);
     for (const auto& o : openings_)
-      g.openings.push_back({o.name, o.component.points(store_)});
+      g.openings.push_back({o.name, x.middleCols(o.component.first, o.component.count)});
     for (Index b = 0; b < skeleton_.branch_count(); ++b)
-      g.branches.push_back(
-          store_.positions().middleCols(skeleton_.branch(b).first, skeleton_.branch(b).count));
+      g.branches.push_back(x.middleCols(skeleton_.branch(b).first, skeleton_.branch(b).count));
     return g;
   }
 
- private:
   GarmentCategory category_;
   Index entry_;
   GarmentParameters<Scalar> params_;
@@ -353,6 +415,7 @@ class Garment {
   std::vector<Attachment> attachments_;
   Solver solver_;
   Points3<Scalar> reference_;  // positions after the last solve (for follow_openings())
+  Points3<Scalar> rest_;       // positions the constraints were built from (for cast())
 };
 
 /// Double-precision garment.

@@ -108,6 +108,18 @@ struct SkeletonParameters {
   bool use_bending = true;                       ///< add the bending constraints
   ConstraintSettings<Scalar> distance_settings;  ///< strength / compliance of the distances
   ConstraintSettings<Scalar> bending_settings;   ///< strength / compliance of the bending angles
+  /// The same parameters in scalar `Other`.
+  template <class Other>
+  SkeletonParameters<Other> cast() const {
+    SkeletonParameters<Other> p;
+    p.stretch_tolerance = Other(stretch_tolerance);
+    p.bending_tolerance = Other(bending_tolerance);
+    p.use_distance = use_distance;
+    p.use_bending = use_bending;
+    p.distance_settings = distance_settings.template cast<Other>();
+    p.bending_settings = bending_settings.template cast<Other>();
+    return p;
+  }
 };
 
 /// @brief Adds the skeleton-internal constraints of `skeleton` to `solver`, rest lengths and
@@ -171,6 +183,18 @@ struct AttachmentParameters {
   bool use_alignment = true;                          ///< add C6 (Eq. 24)
   ConstraintSettings<Scalar> connectedness_settings;  ///< strength / compliance of C5
   ConstraintSettings<Scalar> alignment_settings;      ///< strength / compliance of C6
+  /// The same parameters in scalar `Other`.
+  template <class Other>
+  AttachmentParameters<Other> cast() const {
+    AttachmentParameters<Other> p;
+    p.connection_distance = Other(connection_distance);
+    p.alignment_tolerance = Other(alignment_tolerance);
+    p.use_connectedness = use_connectedness;
+    p.use_alignment = use_alignment;
+    p.connectedness_settings = connectedness_settings.template cast<Other>();
+    p.alignment_settings = alignment_settings.template cast<Other>();
+    return p;
+  }
 };
 
 /// @brief Adds C5 (connectedness, Eq. 21) and C6 (alignment, Eq. 24) between boundary
