@@ -55,8 +55,8 @@ target_link_libraries(abcm_sim INTERFACE abcm abcm_io)
 target_link_libraries(abcm_perception INTERFACE abcm Threads::Threads)
 target_link_libraries(abcm_init INTERFACE abcm)
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
-target_link_libraries(abcm_opencv INTERFACE abcm)
-target_link_libraries(abcm_pcl INTERFACE abcm)
+target_link_libraries(abcm_opencv INTERFACE abcm abcm_perception abcm_init)
+target_link_libraries(abcm_pcl INTERFACE abcm abcm_perception)
 
 # Shipped garment templates (share/abcm/templates). No compile definition leaks into consumers:
 # the path lives in a generated header, <abcm/sim/data_directory.hpp>, that points to the

@@ -13,8 +13,27 @@ set(ABCM_TEST_LINK_sim abcm::sim abcm::io)
 set(ABCM_TEST_LINK_perception abcm::perception abcm::sim abcm::io)
 set(ABCM_TEST_LINK_init abcm::init abcm::sim abcm::io)
 set(ABCM_TEST_LINK_robot abcm::robot abcm::sim abcm::io)
+set(ABCM_TEST_LABELS core writhe skeleton io sim perception init robot)
 
-foreach(label core writhe skeleton io sim perception init robot)
+# Adapters: built and run when the third-party library is installed (.ci/install-deps installs
+# it for CI). PCL through pkg-config: its CMake package also loads VTK, which needs MPI's
+# CMake targets that a plain libpcl-dev install lacks.
+find_package(OpenCV QUIET COMPONENTS core)
+if(OpenCV_FOUND)
+  set(ABCM_TEST_LINK_opencv abcm::opencv abcm::sim abcm::io opencv_core)
+  list(APPEND ABCM_TEST_LABELS opencv)
+endif()
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(ABCM_PCL_COMMON QUIET IMPORTED_TARGET pcl_common)
+endif()
+if(TARGET PkgConfig::ABCM_PCL_COMMON)
+  set(ABCM_TEST_LINK_pcl abcm::pcl PkgConfig::ABCM_PCL_COMMON)
+  list(APPEND ABCM_TEST_LABELS pcl)
+endif()
+message(STATUS "abcm: test labels ${ABCM_TEST_LABELS}")
+
+foreach(label IN LISTS ABCM_TEST_LABELS)
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
   if(NOT _sources)
     continue()
@@ -69,6 +88,14 @@ abcm_consumer_test(core_without_zlib abcm_installed "" -DCMAKE_PREFIX_PATH=${_pr
 abcm_consumer_test(build_tree "" "" -Dabcm_DIR=${PROJECT_BINARY_DIR})
 abcm_consumer_test(deb abcm_deb "ABCM_TEMPLATE_DIR=${_deb_root}/usr/share/abcm/templates"
                    -DCMAKE_PREFIX_PATH=${_deb_root}/usr)
+
+if(OpenCV_FOUND)
+  abcm_consumer_test(opencv abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix}
+                     -DABCM_CONSUMER_ADAPTER=opencv)
+endif()
+if(TARGET PkgConfig::ABCM_PCL_COMMON)
+  abcm_consumer_test(pcl abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix} -DABCM_CONSUMER_ADAPTER=pcl)
+endif()
 
 # pkg-config: the same consumer compiled by hand from the installed .pc files.
 find_program(ABCM_PKG_CONFIG pkg-config)

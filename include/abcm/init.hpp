@@ -8,5 +8,6 @@
 #include "init/contour.hpp"
 #include "init/initialiser.hpp"
 #include "init/opening_search.hpp"
+#include "init/rgbd.hpp"
 #include "init/segmentation.hpp"
 #include "init/turning_function.hpp"

@@ -6,9 +6,18 @@
 #   -DABCM_CONSUMER_CORE_ONLY=ON  asks for the Eigen-only core and checks that it needs nothing
 #                                 else (run with -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON: as on a
 #                                 machine without zlib's development files).
+#   -DABCM_CONSUMER_ADAPTER=opencv|pcl  builds the consumer of that adapter instead.
 cmake_minimum_required(VERSION 3.16)
 project(abcm_consumer LANGUAGES CXX)
 option(ABCM_CONSUMER_CORE_ONLY "Only the core: abcm::abcm" OFF)
+set(ABCM_CONSUMER_ADAPTER "" CACHE STRING "opencv or pcl: the adapter consumer")
+
+if(ABCM_CONSUMER_ADAPTER)
+  find_package(abcm 0.1 REQUIRED COMPONENTS ${ABCM_CONSUMER_ADAPTER})
+  add_executable(abcm_consumer ${ABCM_CONSUMER_ADAPTER}.cpp)
+  target_link_libraries(abcm_consumer PRIVATE abcm::${ABCM_CONSUMER_ADAPTER})
+  return()
+endif()
 
 if(ABCM_CONSUMER_CORE_ONLY)
   find_package(abcm 0.1 REQUIRED)
