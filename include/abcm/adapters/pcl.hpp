@@ -17,7 +17,7 @@
 
 #include <cstdint>
 #include <pcl/point_cloud.h>
-#include <pcl/point_traits.h>
+#include <pcl/type_traits.h>
 #include <pcl/point_types.h>
 #include <stdexcept>
 
