@@ -17,14 +17,14 @@ namespace {
 
 // The synthetic scene of the tracking tests as an OpenCV point image and depth images.
 struct Mats {
-  cv::Mat xyz;        // CV_32FC3
-  cv::Mat depth_m;    // CV_32FC1 metres, NaN missing
-  cv::Mat depth_mm;   // CV_16UC1 millimetres, 0 missing
+  cv::Mat xyz;       // CV_32FC3
+  cv::Mat depth_m;   // CV_32FC1 metres, NaN missing
+  cv::Mat depth_mm;  // CV_16UC1 millimetres, 0 missing
 };
 
 Mats scene(const Eigen::Vector3d& c, unsigned seed) {
-  const auto xyz = abcm_test::render({{c, Eigen::Vector3d::UnitZ(), 0.08, 0.16}}, 1.1, 640, 480,
-                                     0.0015, seed);
+  const auto xyz =
+      abcm_test::render({{c, Eigen::Vector3d::UnitZ(), 0.08, 0.16}}, 1.1, 640, 480, 0.0015, seed);
   Mats m{cv::Mat(480, 640, CV_32FC3), cv::Mat(480, 640, CV_32FC1), cv::Mat(480, 640, CV_16UC1)};
   for (int v = 0; v < 480; ++v)
     for (int u = 0; u < 640; ++u) {
@@ -73,8 +73,8 @@ TEST_CASE("OpenCV: depth and point Mats are viewed, not copied, with type checks
   CHECK_THROWS_AS((aa::depth_cloud<double, float>(cv::Mat(), k, 1.0)), std::invalid_argument);
 }
 
-TEMPLATE_TEST_CASE("OpenCV: a tracker follows the rim from depth Mats", "[opencv][adapters]",
-                   float, double) {
+TEMPLATE_TEST_CASE("OpenCV: a tracker follows the rim from depth Mats", "[opencv][adapters]", float,
+                   double) {
   using S = TestType;
   Eigen::Vector3d c(0.0, 0.0, 1.0);
   auto garment = abcm_test::rim_garment(0.08, c).cast<S>();

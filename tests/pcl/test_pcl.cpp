@@ -14,8 +14,8 @@ namespace {
 
 template <class PointT>
 pcl::PointCloud<PointT> scene(const Eigen::Vector3d& c, unsigned seed) {
-  const auto xyz = abcm_test::render({{c, Eigen::Vector3d::UnitZ(), 0.08, 0.16}}, 1.1, 640, 480,
-                                     0.0015, seed);
+  const auto xyz =
+      abcm_test::render({{c, Eigen::Vector3d::UnitZ(), 0.08, 0.16}}, 1.1, 640, 480, 0.0015, seed);
   pcl::PointCloud<PointT> cloud(640, 480);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     cloud[i].x = xyz(0, abcm::Index(i));
@@ -32,8 +32,8 @@ pcl::PointCloud<PointT> scene(const Eigen::Vector3d& c, unsigned seed) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("PCL: organized clouds are viewed in place, colour included",
-                   "[pcl][adapters]", pcl::PointXYZ, pcl::PointXYZRGB, pcl::PointXYZRGBA) {
+TEMPLATE_TEST_CASE("PCL: organized clouds are viewed in place, colour included", "[pcl][adapters]",
+                   pcl::PointXYZ, pcl::PointXYZRGB, pcl::PointXYZRGBA) {
   const auto cloud = scene<TestType>(Eigen::Vector3d(0, 0, 1), 2);
   const auto view = abcm::adapters::organized_cloud(cloud);
   CHECK(view.width() == 640);

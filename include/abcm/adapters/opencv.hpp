@@ -57,9 +57,9 @@ perception::DepthImageCloud<Scalar, Depth> depth_cloud(
                       "one channel of the Depth type (CV_16UC1, CV_32FC1 or CV_64FC1)");
   if (depth.step[0] % sizeof(Depth) != 0)
     throw std::invalid_argument("abcm::adapters::depth_cloud: row step is not whole pixels");
-  return perception::DepthImageCloud<Scalar, Depth>(
-      depth.ptr<Depth>(0), Index(depth.cols), Index(depth.rows), intrinsics, depth_scale,
-      Index(depth.step[0] / sizeof(Depth)));
+  return perception::DepthImageCloud<Scalar, Depth>(depth.ptr<Depth>(0), Index(depth.cols),
+                                                    Index(depth.rows), intrinsics, depth_scale,
+                                                    Index(depth.step[0] / sizeof(Depth)));
 }
 
 /// @brief A 3-channel point image (CV_32FC3 or CV_64FC3, x, y, z in metres per pixel, as
@@ -74,8 +74,8 @@ perception::OrganizedCloud<Scalar> organized_cloud(const cv::Mat& xyz) {
                       std::is_same_v<Scalar, float> ? "CV_32FC3" : "CV_64FC3");
   if (xyz.step[0] % sizeof(Scalar) != 0)
     throw std::invalid_argument("abcm::adapters::organized_cloud: row step is not whole scalars");
-  return perception::OrganizedCloud<Scalar>(xyz.ptr<Scalar>(0), Index(xyz.cols), Index(xyz.rows),
-                                            3, Index(xyz.step[0] / sizeof(Scalar)));
+  return perception::OrganizedCloud<Scalar>(xyz.ptr<Scalar>(0), Index(xyz.cols), Index(xyz.rows), 3,
+                                            Index(xyz.step[0] / sizeof(Scalar)));
 }
 
 /// @brief A colour image (CV_8UC3, OpenCV's b, g, r order unless `bgr` is false) and an

@@ -15,10 +15,10 @@
 /// (r, g, b) also give the view colour.
 #pragma once
 
-#include <cstdint>
 #include <pcl/point_cloud.h>
-#include <pcl/type_traits.h>
 #include <pcl/point_types.h>
+#include <pcl/type_traits.h>
+#include <cstdint>
 #include <stdexcept>
 
 #include "../perception/organized_cloud.hpp"
@@ -40,8 +40,7 @@ perception::OrganizedCloud<float> organized_cloud(const pcl::PointCloud<PointT>&
   const PointT& first = cloud.points.front();
   const auto* base = reinterpret_cast<const std::uint8_t*>(&first);
   const Index stride = Index(sizeof(PointT) / sizeof(float));
-  perception::OrganizedCloud<float> view(&first.x, Index(cloud.width), Index(cloud.height),
-                                         stride);
+  perception::OrganizedCloud<float> view(&first.x, Index(cloud.width), Index(cloud.height), stride);
   if constexpr (pcl::traits::has_color_v<PointT>)
     view.set_colour(base, Index(sizeof(PointT)),
                     Index(reinterpret_cast<const std::uint8_t*>(&first.r) - base),
