@@ -10,8 +10,6 @@
 #include "synthetic.hpp"
 
 namespace ap = abcm::perception;
-using abcm_test::circle;
-using abcm_test::rim_garment;
 
 #if defined(__GNUC__) && !defined(__clang__)
 // operator delete below frees what operator new below mallocs; GCC cannot see the pairing
@@ -60,6 +58,9 @@ void operator delete[](void* p, std::size_t) noexcept {
 void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
+
+using abcm_test::circle;
+using abcm_test::rim_garment;
 
 namespace {
 

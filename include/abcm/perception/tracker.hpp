@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../core/models/garment.hpp"
+#include "cloud_traits.hpp"
 #include "edges.hpp"
 #include "registration.hpp"
 
@@ -227,7 +228,9 @@ class Tracker {
   const std::vector<PointVisibility>& visibility(std::size_t k) const { return visibility_.at(k); }
 
   /// @brief One tracking step of `garment` with the organized cloud of camera 0.
-  /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, ...).
+  /// @param cloud camera-frame organized cloud (OrganizedCloud, DepthImageCloud, any type of
+  ///        the cloud concept of cloud_traits.hpp), of float or double points whatever
+  ///        `Scalar` is.
   /// @param foreign optional width x height mask (row-major, non-zero = another object, e.g.
   ///        the robot's own arm rendered from its kinematics, or a skin-colour segmentation).
   ///        With a mask, only masked pixels in front of a model point occlude it, so the
@@ -247,6 +250,7 @@ class Tracker {
   template <class Cloud>
   const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const CameraFrame<Cloud>* frames,
                                         std::size_t count) {
+    static_assert(check_cloud<Cloud>());
     if (count != cameras_.size())
       throw std::invalid_argument("abcm::perception::Tracker::track: one frame per camera needed");
     for (std::size_t c = 0; c < count; ++c)
@@ -335,7 +339,7 @@ class Tracker {
                      const std::uint8_t* foreign) {
     View& view = views_[c];
     const auto& K = cameras_[c].intrinsics;
-    const int W = int(cloud.width()), H = int(cloud.height());
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud));
     for (std::size_t k = 0; k < view.rects.size(); ++k) {
       const auto P = garment.opening(Index(k)).component.points(garment.store());
       Scalar umin = std::numeric_limits<Scalar>::infinity(), vmin = umin, umax = -umin,
@@ -352,7 +356,7 @@ class Tracker {
         zmin = std::min(zmin, pc(2));
         const int ui = int(std::lround(u)), vi = int(std::lround(v));
         if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
-        const Scalar zo = Scalar(cloud.point(ui, vi)(2));
+        const Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
         if (zo > Scalar(0)) {  // NaN (no depth) leaves the point Unknown
           view.visibility[k][std::size_t(i)] =
               zo < pc(2) - settings_.visibility_margin   ? PointVisibility::Hidden
@@ -580,7 +584,7 @@ class Tracker {
   int free_space_step(std::size_t c, Eigen::MatrixBase<DP>& P, const Cloud& cloud,
                       const int* edge_counts) const {
     const auto& K = cameras_[c].intrinsics;
-    const int W = int(cloud.width()), H = int(cloud.height()), r = settings_.free_space_window;
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)), r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;
@@ -594,7 +598,7 @@ class Tracker {
       bool through = true;
       for (int y = vi - r; y <= vi + r && through; ++y)
         for (int x = ui - r; x <= ui + r; ++x) {
-          const Scalar z = Scalar(cloud.point(x, y)(2));
+          const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
           if (!(z > pc(2) + settings_.free_space_margin)) {  // NaN (no depth) vetoes too
             through = false;
             break;
