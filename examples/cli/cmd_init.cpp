@@ -7,6 +7,7 @@
 /// plane is fitted to the background, the garment is segmented by height and colour, the
 /// outline is corrected onto the table plane, and the openings become 3D boundary
 /// components (camera frame, metres).
+#include <abcm/core/geometry/plane_fit.hpp>
 #include <abcm/init.hpp>
 #include <abcm/io.hpp>
 #include <abcm/sim/template_io.hpp>
@@ -74,14 +75,13 @@ int run_init(const std::vector<std::string>& args) {
     abcm::Points3<double> B(3, Index(bg.size()));
     for (std::size_t k = 0; k < bg.size(); ++k)
       B.col(Index(k)) = bg[k];
-    auto plane = abcm::best_fit_plane(B);
-    if (plane.normal.z() > 0) plane.normal = -plane.normal;  // towards the camera
-    // table frame: z along the normal, origin on the plane below the camera axis
-    const Eigen::Vector3d z = plane.normal, x = z.unitOrthogonal(), y = z.cross(x);
-    R.row(0) = x.transpose();
-    R.row(1) = y.transpose();
-    R.row(2) = z.transpose();
-    t = -R * plane.point;  // x_table = R x_cam + t
+    // robust (RANSAC + least squares): colour segmentation leaves some garment pixels
+    const auto fit = abcm::robust_plane_fit(B);  // normal towards the camera
+    if (!fit.found) throw std::runtime_error("no table plane in the background depth");
+    const auto& plane = fit.plane;
+    // table frame: z along the normal, origin on the plane; x_table = R x_cam + t
+    abcm::table_frame_from_plane(plane, R, t);
+    const Eigen::Vector3d z = plane.normal;
     std::vector<float> heights(std::size_t(W) * std::size_t(H), NAN);
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
@@ -156,6 +156,15 @@ int run_init(const std::vector<std::string>& args) {
     branches.push_back(pts);
   }
   skeleton.set("branches_image", branches);
+  if (metric) {  // the 3D skeleton (camera frame): with it the result is a tracking model
+    skeleton.set("center_camera",
+                 abcm::io::matrix_to_json(Eigen::Vector3d(R.transpose() * (geometry.center - t))));
+    abcm::io::Json b3 = abcm::io::Json::array();
+    for (const auto& b : geometry.branches)
+      b3.push_back(
+          abcm::io::matrix_to_json(abcm::Points3<double>(R.transpose() * (b.colwise() - t))));
+    skeleton.set("branches_camera", b3);
+  }
   const auto result = abcm::io::Json::object({{"category", r.category},
                                               {"scores", scores},
                                               {"metric", metric},

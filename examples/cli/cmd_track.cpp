@@ -1,124 +1,145 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file cmd_track.cpp
 /// @brief `abcm track`: tracks a garment's openings through a simulated scenario (initialised
-/// from ground truth, measured against it) or through a recorded sequence of PCD files.
-#include <abcm/io/pcd.hpp>
+/// from ground truth, measured against it) or through a recorded sequence of organized clouds
+/// (track_recording.hpp), optionally measured against the recording's ground truth.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
 #include "command.hpp"
+#include "track_recording.hpp"
 #include "track_session.hpp"
+#include "world_options.hpp"
 
 namespace {
 
-const char* kUsage =
-    "usage: abcm track --garment CATEGORY --scenario NAME [--seed S] [--frames N]\n"
-    "                  [--occlusion FRACTION] [--config CONFIG] [--points N] [--no-noise]\n"
-    "                  [--camera overhead|oblique] [--out metrics.json]\n"
-    "       abcm track --clouds DIR --model model.json [--out result.json]\n"
-    "CONFIG: constrained (default), unconstrained, no-entanglement, stretch,\n"
-    "        stretch-no-entanglement. --occlusion f: in every 10 frames the first 10 f put an\n"
-    "        occluder in front of the entry opening. --camera: the simulated Kinect, nearly\n"
-    "        overhead (default) or 44 degrees from vertical like the real recordings.\n"
-    "        model.json: {\"category\", \"entry\",\n"
-    "        \"center\": [x,y,z], \"openings\": [{\"name\", \"points\": [[x..],[y..],[z..]]}],\n"
-    "        \"branches\": [[[x..],[y..],[z..]], ...], optional \"intrinsics\": {fx,fy,cx,cy}},\n"
-    "        camera frame, metres.\n";
+const std::string kUsage =
+    std::string(
+        "usage: abcm track --garment CATEGORY --scenario NAME [world options] [--frames N]\n"
+        "                  [--occlusion FRACTION] [--config CONFIG] [--points N]\n"
+        "                  [--out metrics.json]\n"
+        "       abcm track --clouds DIR --model MODEL [--camera-json camera.json]\n"
+        "                  [--truth DIR|ground_truth.json] [--no-masks] [--config CONFIG]\n"
+        "                  [--points N] [--out result.json]\n"
+        "world options (the same as abcm sim's: the same options simulate the same world):\n") +
+    abcm::cli::world_options_usage() +
+    "--frames N: frames tracked after frame 0 (default 120). CONFIG: constrained (default),\n"
+    "  unconstrained, no-entanglement, stretch, stretch-no-entanglement. --occlusion f: in\n"
+    "  every 10 frames the first 10 f put an occluder in front of the entry opening.\n"
+    "--clouds DIR: DIR/frame_NNNN/cloud.pcd (abcm sim, hand mask frame_NNNN/mask.png) or\n"
+    "  DIR/*.pcd (mask NAME_mask.png). Camera intrinsics, pose and table plane from\n"
+    "  --camera-json or DIR/camera.json; without one the table plane is estimated from the\n"
+    "  first cloud. MODEL: model.json {\"category\", \"entry\", \"center\": [x,y,z],\n"
+    "  \"openings\": [{\"name\", \"points\": [[x..],[y..],[z..]]}], \"branches\": [...],\n"
+    "  optional \"frame\": \"camera\" (default) | \"table\", \"intrinsics\": {fx,fy,cx,cy}},\n"
+    "  metres; or the output of abcm init --depth ... --out (camera frame); or an abcm sim\n"
+    "  ground_truth.json (its frame 0, table frame; tracking starts at frame 1).\n"
+    "  --truth: boundary error, S error, lost and the open decision against the ground truth.\n";
 
-int track_clouds(const std::string& dir, const std::string& model_path, const std::string& out) {
-  namespace fs = std::filesystem;
-  using abcm::io::Json;
-  const Json model = abcm::io::read_json(model_path);
-  abcm::GarmentGeometry<double> g;
-  const auto cat = abcm::garment_category_from_name(model.at("category").as_string());
-  if (!cat) throw std::invalid_argument("model.json: unknown category");
-  g.category = *cat;
-  g.entry = model.contains("entry") ? abcm::Index(model.at("entry").as_int()) : 0;
-  g.center = abcm::io::json_to_matrix<double>(model.at("center"), 3, 1);
-  for (const Json& o : model.at("openings").as_array())
-    g.openings.push_back(
-        {o.at("name").as_string(), abcm::io::json_to_matrix<double>(o.at("points"), 3, -1)});
-  for (const Json& b : model.at("branches").as_array())
-    g.branches.push_back(abcm::io::json_to_matrix<double>(b, 3, -1));
-  abcm::Garment<double> garment(g);
-
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw std::invalid_argument("no .pcd files in " + dir);
-
-  abcm::perception::TrackerSettings<double> settings;
-  bool have_k = false;
-  if (model.contains("intrinsics")) {
-    const Json& k = model.at("intrinsics");
-    settings.intrinsics = {k.at("fx").as_number(), k.at("fy").as_number(), k.at("cx").as_number(),
-                           k.at("cy").as_number()};
-    have_k = true;
-  }
-  std::unique_ptr<abcm::perception::Tracker<double>> tracker;
-  Json frames = Json::array();
-  for (std::size_t f = 0; f < files.size(); ++f) {
-    const auto cloud = abcm::io::read_pcd<double>(files[f].string());
-    if (cloud.height <= 1) throw std::invalid_argument(files[f].string() + " is not organized");
-    const auto view =
-        abcm::perception::OrganizedCloud<double>::from_packed(cloud.xyz, cloud.width, cloud.height);
-    if (!tracker) {
-      if (!have_k) settings.intrinsics = abcm::perception::estimate_intrinsics(view);
-      tracker = std::make_unique<abcm::perception::Tracker<double>>(settings);
+/// Prints the summary of a run: overall, then per opening (item 6 of issue 11).
+void print_summary(const abcm::cli::TrackSummary& summary, const std::vector<std::string>& names,
+                   bool recovery) {
+  std::printf(
+      "summary: boundary error %.2f mm mean, %.2f mm max; S error %.3f; lost %d; %.2f "
+      "ms/frame; entangled %.3f",
+      summary.error_mean, summary.error_max, summary.s_error_mean, summary.lost_openings,
+      summary.ms_per_frame, summary.entangled_fraction);
+  if (recovery) std::printf("; recovery %d frames", summary.recovery_frames_max);
+  std::printf("\n");
+  for (std::size_t k = 0; k < names.size() && k < summary.opening_error_mean.size(); ++k) {
+    std::printf(
+        "  %s%s: boundary error %.2f mm mean; S error %.3f; %s; edge coverage %.2f (rim within "
+        "1 cm of an edge)\n",
+        names[k].c_str(), int(k) == summary.entry ? " (b_0)" : "", summary.opening_error_mean[k],
+        summary.opening_s_error_mean[k], summary.opening_lost[k] ? "LOST" : "not lost",
+        summary.opening_coverage_mean[k]);
+    if (int(k) != summary.entry) continue;
+    const auto& fr = summary.open_frames;
+    const auto& st = summary.open_s_true;
+    if (fr.empty()) {
+      std::printf("    open decision (S > %.1f): never taken\n", abcm::cli::kOpenS);
+      continue;
     }
-    const auto& d = tracker->track(garment, view);
-    Json ops = Json::array();
-    for (std::size_t k = 0; k < d.openings.size(); ++k) {
-      const auto& o = d.openings[k];
-      ops.push_back(Json::object(
-          {{"name", garment.opening(abcm::Index(k)).name},
-           {"edge_points", o.edge_points},
-           {"occluded", o.occluded},
-           {"icp_rms_mm", 1000 * o.icp_rms_after},
-           {"s", abcm::relative_opening_size(garment.opening_points(abcm::Index(k)))},
-           {"points", abcm::io::matrix_to_json(garment.opening_points(abcm::Index(k)))}}));
-    }
-    frames.push_back(Json::object({{"file", files[f].filename().string()},
-                                   {"ms", d.ms_total},
-                                   {"edge_pixels", double(d.edge_pixels)},
-                                   {"constraint_violation", d.constraint_violation},
-                                   {"openings", ops}}));
-    std::printf("frame %zu/%zu %s: %zu edge pixels, %.2f ms\n", f + 1, files.size(),
-                files[f].filename().string().c_str(), d.edge_pixels, d.ms_total);
+    const int below = int(std::count_if(st.begin(), st.end(), [](double s) { return s < 0.45; }));
+    std::printf(
+        "    open decision (S > %.1f) in %zu frames, first at frame %d (true S %.3f); true S "
+        "there %.3f-%.3f, %d frames with true S < 0.45\n",
+        abcm::cli::kOpenS, fr.size(), fr.front(), st.front(),
+        *std::min_element(st.begin(), st.end()), *std::max_element(st.begin(), st.end()), below);
+    if (below == 0) continue;
+    std::printf("    frames with true S < 0.45 (true S):");
+    for (std::size_t i = 0; i < fr.size(); ++i)
+      if (st[i] < 0.45) std::printf(" %d (%.2f)", fr[i], st[i]);
+    std::printf("\n");
   }
-  if (!out.empty()) abcm::io::write_json(out, Json::object({{"frames", frames}}));
+  std::printf("  observable opening-frames (coverage >= %.1f): %d, boundary error %.2f mm mean\n",
+              abcm::cli::kObservableCoverage, summary.observable_samples,
+              summary.observable_error_mean);
+}
+
+/// Prints one frame's metrics.
+void print_frame(const abcm::cli::FrameMetrics& fm, const std::vector<std::string>& names) {
+  for (std::size_t k = 0; k < fm.openings.size(); ++k)
+    std::printf(" %s %.1f mm S %.2f/%.2f%s", names[k].c_str(), fm.openings[k].error_mm,
+                fm.openings[k].s, fm.openings[k].s_true,
+                fm.openings[k].occluded ? " (occluded)" : "");
+}
+
+int track_clouds(const abcm::cli::RecordingOptions& ro, const std::string& out) {
+  auto res = abcm::cli::run_recording(
+      ro, [&](const abcm::cli::RecordedFrame& f, std::size_t n,
+              const abcm::perception::FrameDiagnostics<double>& d,
+              const abcm::cli::FrameMetrics* fm, const std::vector<std::string>& names) {
+        std::printf("frame %d/%zu %s: %zu edge pixels, %.2f ms", f.index, n, f.cloud.c_str(),
+                    d.edge_pixels, d.ms_total);
+        if (fm) print_frame(*fm, names);
+        std::printf("\n");
+        std::fflush(stdout);
+      });
+  std::printf(
+      "camera: %s; table plane (camera frame) n = (%.4f, %.4f, %.4f), %.4f m from the "
+      "camera\n",
+      res.camera_from_file ? "camera.json" : "estimated table plane", res.table.normal.x(),
+      res.table.normal.y(), res.table.normal.z(), std::abs(res.table.normal.dot(res.table.point)));
+  if (res.evaluated) print_summary(res.summary, res.names, false);
+  if (!out.empty()) {
+    abcm::io::write_json(out, res.output);
+    std::printf("wrote %s\n", out.c_str());
+  }
   return 0;
 }
 
 int run_track(const std::vector<std::string>& args) {
   abcm::cli::TrackOptions opt;
-  std::string out, clouds, model;
+  abcm::cli::RecordingOptions ro;
+  std::string out;
   abcm::cli::ArgParser parser("abcm track", kUsage);
-  parser.value("--garment", opt.category).value("--scenario", opt.scenario);
-  parser.value("--seed", opt.seed).value("--frames", opt.frames);
-  parser.value("--occlusion", opt.occlusion).value("--config", opt.config);
-  parser.value("--points", opt.points).flag("--no-noise", opt.noise, false);
-  parser.value("--camera", opt.camera);
-  parser.value("--out", out).value("--clouds", clouds).value("--model", model);
+  abcm::cli::declare_world_options(parser, opt);
+  parser.value("--frames", opt.frames).value("--occlusion", opt.occlusion);
+  parser.value("--config", opt.config).value("--points", opt.points);
+  parser.value("--out", out).value("--clouds", ro.clouds).value("--model", ro.model);
+  parser.value("--camera-json", ro.camera).value("--truth", ro.truth);
+  parser.flag("--no-masks", ro.use_masks, false);
   if (!parser.parse(args)) return 0;
   try {
-    if (!clouds.empty() || !model.empty()) {
-      if (clouds.empty() || model.empty())
+    if (opt.points < 3) throw std::invalid_argument("--points >= 3");
+    abcm::cli::garment_parameters(opt.config);  // validates --config early
+    if (!ro.clouds.empty() || !ro.model.empty()) {
+      if (ro.clouds.empty() || ro.model.empty())
         throw std::invalid_argument("--clouds and --model go together");
-      return track_clouds(clouds, model, out);
+      ro.config = opt.config;
+      ro.points = opt.points;
+      return track_clouds(ro, out);
     }
     if (!parser.given("--garment") || !parser.given("--scenario"))
       throw std::invalid_argument("--garment and --scenario are required");
-    if (opt.frames < 1 || opt.points < 3 || !(opt.occlusion >= 0 && opt.occlusion < 1))
-      throw std::invalid_argument("--frames >= 1, --points >= 3, --occlusion in [0, 1)");
-    abcm::cli::garment_parameters(opt.config);  // validates --config early
+    if (opt.frames < 1 || !(opt.occlusion >= 0 && opt.occlusion < 1))
+      throw std::invalid_argument("--frames >= 1, --occlusion in [0, 1)");
+    abcm::cli::check_world_options(opt);
     std::vector<abcm::cli::FrameMetrics> metrics;
     std::vector<std::string> names;
     const auto summary = abcm::cli::run_tracking(
@@ -129,28 +150,11 @@ int run_track(const std::vector<std::string>& args) {
             for (const auto& o : g.openings())
               names.push_back(o.name);
           std::printf("frame %3d/%d  %.2f ms ", fm.frame, opt.frames, fm.ms);
-          for (std::size_t k = 0; k < fm.openings.size(); ++k)
-            std::printf(" %s %.1f mm S %.2f/%.2f%s", names[k].c_str(), fm.openings[k].error_mm,
-                        fm.openings[k].s, fm.openings[k].s_true,
-                        fm.openings[k].occluded ? " (occluded)" : "");
+          print_frame(fm, names);
           std::printf("\n");
           std::fflush(stdout);
         });
-    std::printf(
-        "summary: boundary error %.2f mm mean, %.2f mm max; S error %.3f; lost %d; %.2f "
-        "ms/frame; entangled %.3f",
-        summary.error_mean, summary.error_max, summary.s_error_mean, summary.lost_openings,
-        summary.ms_per_frame, summary.entangled_fraction);
-    if (opt.occlusion > 0) std::printf("; recovery %d frames", summary.recovery_frames_max);
-    std::printf("\n");
-    for (std::size_t k = 0; k < names.size(); ++k)
-      std::printf(
-          "  %s: boundary error %.2f mm mean; edge coverage %.2f (rim within 1 cm of an "
-          "edge)\n",
-          names[k].c_str(), summary.opening_error_mean[k], summary.opening_coverage_mean[k]);
-    std::printf("  observable opening-frames (coverage >= %.1f): %d, boundary error %.2f mm mean\n",
-                abcm::cli::kObservableCoverage, summary.observable_samples,
-                summary.observable_error_mean);
+    print_summary(summary, names, opt.occlusion > 0);
     if (!out.empty())
       abcm::io::write_json(out, abcm::cli::tracking_json(opt, metrics, summary, names));
     return 0;

@@ -48,11 +48,40 @@ struct TrackOptions {
   /// The simulated sensor: "oblique" (sim::Camera::kinect_oblique(), the view of the real
   /// Kinect recordings) or "overhead" (sim::Camera::kinect_above_table()).
   std::string camera = "overhead";
+  std::string size = "child";        ///< template size: "child" or "adult" (`--size`)
+  std::string background = "black";  ///< table top: "black" or "multicolor" (`--background`)
+  double resolution = 0.02;          ///< garment mesh edge length, m (`--resolution`)
+  int slip_frame = 75;               ///< `dress` with `slip`: the frame the grasp lets go
+  bool crossing_arm = false;         ///< an extra arm sweeps across the view (`--crossing-arm`)
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
   /// Optional change of the garment model's parameters before the run.
   std::function<void(GarmentParameters<double>&)> tune_garment;
 };
+
+/// @brief The simulated world of a run (scenario options from the garment size, background,
+/// mesh resolution, noise, hand, slip, crossing arm and camera of `opt`): `abcm sim` and
+/// `abcm track` both build their scenario with it, so that the same options give the same
+/// world, frame by frame (a recording of one can be evaluated with the other).
+/// @throws std::invalid_argument for an unknown background or camera.
+inline sim::ScenarioOptions<double> scenario_options(const TrackOptions& opt) {
+  sim::ScenarioOptions<double> so;
+  so.size = opt.size;
+  if (opt.background == "black")
+    so.background = sim::Background::Black;
+  else if (opt.background == "multicolor")
+    so.background = sim::Background::Multicolor;
+  else
+    throw std::invalid_argument("unknown background '" + opt.background + "' (black, multicolor)");
+  so.mesh.resolution = opt.resolution;
+  so.noise.enabled = opt.noise;
+  so.show_hand = opt.show_hand;
+  so.slip = opt.slip;
+  so.slip_frame = opt.slip_frame;
+  so.crossing_arm = opt.crossing_arm;
+  so.camera = camera_from_name(opt.camera);
+  return so;
+}
 
 /// @brief Garment parameters of a named configuration (Fig. 6): `constrained` (k_s = 0.5,
 /// k_Pl = 0.85, d_Wr = 0.25, no stretching), `unconstrained` (no ABCM and no attachment
@@ -79,24 +108,33 @@ inline GarmentParameters<double> garment_parameters(const std::string& config) {
   return p;
 }
 
-/// @brief A Garment model from the simulator's ground truth of one frame (table frame):
-/// every opening resampled to `points` points, the skeleton's branches in opening order.
-inline Garment<double> garment_from_truth(const sim::FrameTruth<double>& truth,
-                                          const GarmentParameters<double>& params, int points) {
-  GarmentGeometry<double> g;
+/// @brief A Garment model from a geometry (any frame): every opening resampled to `points`
+/// points, the smoothness `k_s` (Eq. 10) no stronger than the given shape allows (a flattened
+/// opening has sharp ends that k_s = 0.5 would round out).
+inline Garment<double> garment_from_geometry(GarmentGeometry<double> g,
+                                             const GarmentParameters<double>& params, int points) {
   GarmentParameters<double> p = params;
+  for (auto& o : g.openings) {
+    o.loop = resample_closed(o.loop, points);
+    const double full = double(points - 2) / double(points) * EIGEN_PI;
+    const double min_angle = internal_angles(o.loop).minCoeff();
+    p.abcm.smoothness = std::min(p.abcm.smoothness, 0.95 * min_angle / full);
+  }
+  return Garment<double>(g, p);
+}
+
+/// @brief The geometry of the simulator's ground truth of one frame (table frame): the true
+/// loops, the skeleton's branches in opening order.
+/// @throws std::invalid_argument for an unknown category or an opening without a branch.
+inline GarmentGeometry<double> geometry_from_truth(const sim::FrameTruth<double>& truth) {
+  GarmentGeometry<double> g;
   const auto category = garment_category_from_name(truth.category);
   if (!category) throw std::invalid_argument("unknown garment category '" + truth.category + "'");
   g.category = *category;
   g.center = truth.skeleton.center;
   for (std::size_t k = 0; k < truth.openings.size(); ++k) {
     const auto& o = truth.openings[k];
-    g.openings.push_back({o.name, resample_closed(o.loop_table, points)});
-    // Smoothness (Eq. 10) no stronger than the true shape allows: a flattened opening has
-    // sharp ends that k_s = 0.5 would round out.
-    const double full = double(points - 2) / double(points) * EIGEN_PI;
-    const double min_angle = internal_angles(g.openings.back().loop).minCoeff();
-    p.abcm.smoothness = std::min(p.abcm.smoothness, 0.95 * min_angle / full);
+    g.openings.push_back({o.name, o.loop_table});
     if (o.entry) g.entry = Index(k);
     bool found = false;
     for (std::size_t b = 0; b < truth.skeleton.openings.size(); ++b)
@@ -106,7 +144,14 @@ inline Garment<double> garment_from_truth(const sim::FrameTruth<double>& truth,
       }
     if (!found) throw std::invalid_argument("no skeleton branch for opening '" + o.name + "'");
   }
-  return Garment<double>(g, p);
+  return g;
+}
+
+/// @brief A Garment model from the simulator's ground truth of one frame (table frame):
+/// every opening resampled to `points` points (garment_from_geometry(geometry_from_truth())).
+inline Garment<double> garment_from_truth(const sim::FrameTruth<double>& truth,
+                                          const GarmentParameters<double>& params, int points) {
+  return garment_from_geometry(geometry_from_truth(truth), params, points);
 }
 
 /// Tracker settings for the simulated camera (camera pose, intrinsics, table plane).
@@ -157,7 +202,21 @@ struct TrackSummary {
   /// kObservableCoverage, and their number
   double observable_error_mean = 0;
   int observable_samples = 0;
+  /// per opening: mean |S - S_true| and whether it was lost (mean boundary error over the
+  /// last 10 frames above kLostErrorMm)
+  std::vector<double> opening_s_error_mean;
+  std::vector<char> opening_lost;
+  int entry = -1;  ///< index of the entry opening b_0 (-1: unknown)
+  /// The open decision on b_0 (Sec. VIII-C: proceed when S > kOpenS): the frames where the
+  /// tracked S exceeds kOpenS, and the true S at each of them.
+  std::vector<int> open_frames;
+  std::vector<double> open_s_true;
 };
+
+/// The opening monitor's threshold: the entry opening counts as open when S > kOpenS.
+constexpr double kOpenS = 0.5;
+/// An opening is lost when its mean boundary error over the last 10 frames exceeds this (mm).
+constexpr double kLostErrorMm = 20.0;
 
 /// Edge coverage from which an opening-frame counts as observable in TrackSummary.
 constexpr double kObservableCoverage = 0.8;
@@ -229,6 +288,91 @@ inline void inject_occluder(io::PointCloud<double>& cloud, std::vector<std::uint
     }
 }
 
+/// @brief The metrics of one opening in one frame: boundary error (perception::boundary_error,
+/// mm), S of model and truth (Eq. 26), writhe, what the tracker did (`d`) and the edge
+/// coverage of the true loop by `observed` edge points. `model`, `truth` and `observed` are in
+/// one frame (any). The simulated and the recorded runs both measure with it.
+template <class DM, class DT>
+OpeningMetrics measure_opening(const Eigen::MatrixBase<DM>& model,
+                               const Eigen::MatrixBase<DT>& truth,
+                               const perception::OpeningDiagnostics<double>& d,
+                               const Points3<double>& observed) {
+  OpeningMetrics om;
+  om.error_mm = 1000.0 * perception::boundary_error(model, truth);
+  om.s = relative_opening_size(model);
+  om.s_true = relative_opening_size(truth);
+  om.writhe = writhe(model);
+  om.occluded = d.occluded;
+  om.edge_points = d.edge_points;
+  om.icp_accepted = d.icp_accepted;
+  om.free_space_moved = d.free_space_moved;
+  om.edge_coverage = perception::edge_coverage(truth, observed, kCoverageRadius);
+  return om;
+}
+
+/// @brief The summary of a run from its per-frame metrics (`entry`: index of b_0, -1 if
+/// unknown). Means are over all frames; an opening is lost when its mean error over the last
+/// 10 frames exceeds kLostErrorMm.
+inline TrackSummary summarise_tracking(const std::vector<FrameMetrics>& metrics, int entry) {
+  TrackSummary sum;
+  const int frames = int(metrics.size());
+  sum.frames = frames;
+  sum.entry = entry;
+  const std::size_t n_open = metrics.empty() ? 0 : metrics.front().openings.size();
+  sum.opening_error_mean.assign(n_open, 0.0);
+  sum.opening_coverage_mean.assign(n_open, 0.0);
+  sum.opening_s_error_mean.assign(n_open, 0.0);
+  sum.opening_lost.assign(n_open, 0);
+  double observable_sum = 0, err_sum = 0, s_err_sum = 0, ms_sum = 0;
+  int samples = 0, entangled = 0;
+  std::vector<OcclusionRecovery> recovery(n_open);
+  std::vector<double> tail_error(n_open, 0.0);
+  std::vector<int> tail_count(n_open, 0);
+  for (int i = 0; i < frames; ++i) {
+    const FrameMetrics& fm = metrics[std::size_t(i)];
+    if (fm.openings.size() != n_open)
+      throw std::invalid_argument("summarise_tracking: frames with different opening counts");
+    for (std::size_t k = 0; k < n_open; ++k) {
+      const OpeningMetrics& om = fm.openings[k];
+      sum.opening_error_mean[k] += om.error_mm / frames;
+      sum.opening_coverage_mean[k] += om.edge_coverage / frames;
+      sum.opening_s_error_mean[k] += std::abs(om.s - om.s_true) / frames;
+      if (om.edge_coverage >= kObservableCoverage) {
+        observable_sum += om.error_mm;
+        ++sum.observable_samples;
+      }
+      err_sum += om.error_mm;
+      s_err_sum += std::abs(om.s - om.s_true);
+      sum.error_max = std::max(sum.error_max, om.error_mm);
+      entangled += std::abs(om.writhe) > 0.5 ? 1 : 0;
+      ++samples;
+      recovery[k].update(fm.frame, om.injected, om.error_mm);
+      if (i >= frames - 10) {
+        tail_error[k] += om.error_mm;
+        ++tail_count[k];
+      }
+      if (int(k) == entry && om.s > kOpenS) {
+        sum.open_frames.push_back(fm.frame);
+        sum.open_s_true.push_back(om.s_true);
+      }
+    }
+    ms_sum += fm.ms;
+  }
+  for (std::size_t k = 0; k < n_open; ++k) {
+    if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > kLostErrorMm) {
+      sum.opening_lost[k] = 1;
+      ++sum.lost_openings;
+    }
+    sum.recovery_frames_max = std::max(sum.recovery_frames_max, recovery[k].worst());
+  }
+  sum.error_mean = samples ? err_sum / samples : 0;
+  sum.s_error_mean = samples ? s_err_sum / samples : 0;
+  sum.ms_per_frame = frames ? ms_sum / frames : 0;
+  sum.entangled_fraction = samples ? double(entangled) / samples : 0;
+  sum.observable_error_mean = sum.observable_samples ? observable_sum / sum.observable_samples : 0;
+  return sum;
+}
+
 /// Called after each frame with the frame's metrics, the garment and the truth.
 using FrameCallback = std::function<void(const FrameMetrics&, const Garment<double>&,
                                          const sim::FrameTruth<double>&)>;
@@ -236,12 +380,7 @@ using FrameCallback = std::function<void(const FrameMetrics&, const Garment<doub
 /// @brief Runs a simulated tracking session and returns per-frame metrics and the summary.
 inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetrics>& metrics,
                                  const FrameCallback& on_frame = {}) {
-  sim::ScenarioOptions<double> so;
-  so.noise.enabled = opt.noise;
-  so.show_hand = opt.show_hand;
-  so.slip = opt.slip;
-  so.camera = camera_from_name(opt.camera);
-  sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, so);
+  sim::Scenario<double> scenario(opt.category, opt.scenario, opt.seed, scenario_options(opt));
   auto frame = scenario.render();
   GarmentParameters<double> params = garment_parameters(opt.config);
   if (opt.tune_garment) opt.tune_garment(params);
@@ -255,16 +394,10 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   Points3<double> observed;
   const std::size_t n_open = frame.truth.openings.size();
   metrics.clear();
-  TrackSummary sum;
-  sum.opening_error_mean.assign(n_open, 0.0);
-  sum.opening_coverage_mean.assign(n_open, 0.0);
-  double observable_sum = 0;
-  double err_sum = 0, s_err_sum = 0, ms_sum = 0;
-  int samples = 0, entangled = 0;
+  int entry = -1;
+  for (std::size_t k = 0; k < n_open; ++k)
+    if (frame.truth.openings[k].entry) entry = int(k);
   std::vector<std::uint8_t> mask;
-  std::vector<OcclusionRecovery> recovery(n_open);
-  std::vector<double> tail_error(n_open, 0.0);
-  std::vector<int> tail_count(n_open, 0);
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
     const bool occl = occluded_frame(f, opt.occlusion);
@@ -293,58 +426,21 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     fm.ms = d.ms_total;
     fm.violation = d.constraint_violation;
     for (std::size_t k = 0; k < n_open; ++k) {
-      OpeningMetrics om;
-      const auto P = garment.opening_points(Index(k));
-      const auto& truth = frame.truth.openings[k];
-      om.error_mm = 1000.0 * perception::boundary_error(P, truth.loop_table);
-      om.s = relative_opening_size(P);
-      om.s_true = relative_opening_size(truth.loop_table);
-      om.writhe = writhe(P);
-      om.occluded = d.openings[k].occluded;
+      OpeningMetrics om =
+          measure_opening(garment.opening_points(Index(k)), frame.truth.openings[k].loop_table,
+                          d.openings[k], observed);
       om.injected = occl && k == target;
-      om.edge_points = d.openings[k].edge_points;
-      om.icp_accepted = d.openings[k].icp_accepted;
-      om.free_space_moved = d.openings[k].free_space_moved;
-      om.edge_coverage = perception::edge_coverage(truth.loop_table, observed, kCoverageRadius);
-      sum.opening_error_mean[k] += om.error_mm / opt.frames;
-      sum.opening_coverage_mean[k] += om.edge_coverage / opt.frames;
-      if (om.edge_coverage >= kObservableCoverage) {
-        observable_sum += om.error_mm;
-        ++sum.observable_samples;
-      }
-      err_sum += om.error_mm;
-      s_err_sum += std::abs(om.s - om.s_true);
-      sum.error_max = std::max(sum.error_max, om.error_mm);
-      entangled += std::abs(om.writhe) > 0.5 ? 1 : 0;
-      ++samples;
-      recovery[k].update(f, om.injected, om.error_mm);
-      if (f > opt.frames - 10) {
-        tail_error[k] += om.error_mm;
-        ++tail_count[k];
-      }
       fm.openings.push_back(om);
     }
-    ms_sum += d.ms_total;
     metrics.push_back(fm);
     if (on_frame) on_frame(fm, garment, frame.truth);
   }
-  for (std::size_t k = 0; k < n_open; ++k) {
-    // an opening is lost when its mean error over the last 10 frames exceeds 20 mm
-    if (tail_count[k] > 0 && tail_error[k] / tail_count[k] > 20.0) ++sum.lost_openings;
-    sum.recovery_frames_max = std::max(sum.recovery_frames_max, recovery[k].worst());
-  }
-  sum.frames = opt.frames;
-  sum.error_mean = samples ? err_sum / samples : 0;
-  sum.s_error_mean = samples ? s_err_sum / samples : 0;
-  sum.ms_per_frame = opt.frames ? ms_sum / opt.frames : 0;
-  sum.entangled_fraction = samples ? double(entangled) / samples : 0;
-  sum.observable_error_mean = sum.observable_samples ? observable_sum / sum.observable_samples : 0;
-  return sum;
+  return summarise_tracking(metrics, entry);
 }
 
-/// JSON of a run: options, per-frame metrics and the summary.
-inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMetrics>& metrics,
-                              const TrackSummary& s, const std::vector<std::string>& names) {
+/// JSON of the per-frame metrics of a run (the `frames` of metrics.json).
+inline io::Json metrics_frames_json(const std::vector<FrameMetrics>& metrics,
+                                    const std::vector<std::string>& names) {
   io::Json frames = io::Json::array();
   for (const auto& fm : metrics) {
     io::Json ops = io::Json::array();
@@ -367,6 +463,34 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                                        {"constraint_violation", fm.violation},
                                        {"openings", ops}}));
   }
+  return frames;
+}
+
+/// @brief The open decision on b_0 of a summary as JSON: the frames where the tracked S
+/// exceeds kOpenS, the true S there, the first of them and the true S at it, the smallest
+/// true S among them and how many have a true S below 0.45 (the task would insert the limb
+/// into an opening that is not open).
+inline io::Json open_decision_json(const TrackSummary& s) {
+  io::Json frames = io::Json::array(), s_true = io::Json::array();
+  double s_min = 1;
+  int below = 0;
+  for (std::size_t i = 0; i < s.open_frames.size(); ++i) {
+    frames.push_back(s.open_frames[i]);
+    s_true.push_back(s.open_s_true[i]);
+    s_min = std::min(s_min, s.open_s_true[i]);
+    below += s.open_s_true[i] < 0.45 ? 1 : 0;
+  }
+  io::Json j = io::Json::object({{"threshold", kOpenS}, {"frames", frames}, {"s_true", s_true}});
+  j.set("first_frame", s.open_frames.empty() ? io::Json() : io::Json(s.open_frames.front()));
+  j.set("s_true_at_first", s.open_s_true.empty() ? io::Json() : io::Json(s.open_s_true.front()));
+  j.set("s_true_min", s.open_s_true.empty() ? io::Json() : io::Json(s_min));
+  j.set("frames_true_s_below_0.45", below);
+  return j;
+}
+
+/// JSON of a run's summary (the `summary` of metrics.json).
+inline io::Json summary_json(const TrackSummary& s, const std::vector<std::string>& names,
+                             bool with_recovery) {
   io::Json summary = io::Json::object({{"boundary_error_mm_mean", s.error_mean},
                                        {"boundary_error_mm_max", s.error_max},
                                        {"s_error_mean", s.s_error_mean},
@@ -375,17 +499,32 @@ inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMe
                                        {"entangled_fraction", s.entangled_fraction},
                                        {"frames", s.frames}});
   io::Json per_opening = io::Json::array();
-  for (std::size_t k = 0; k < s.opening_error_mean.size(); ++k)
-    per_opening.push_back(io::Json::object({{"name", k < names.size() ? names[k] : std::string()},
-                                            {"boundary_error_mm_mean", s.opening_error_mean[k]},
-                                            {"edge_coverage_mean", s.opening_coverage_mean[k]}}));
+  for (std::size_t k = 0; k < s.opening_error_mean.size(); ++k) {
+    io::Json o = io::Json::object({{"name", k < names.size() ? names[k] : std::string()},
+                                   {"boundary_error_mm_mean", s.opening_error_mean[k]},
+                                   {"edge_coverage_mean", s.opening_coverage_mean[k]}});
+    if (k < s.opening_s_error_mean.size()) o.set("s_error_mean", s.opening_s_error_mean[k]);
+    if (k < s.opening_lost.size()) o.set("lost", bool(s.opening_lost[k]));
+    o.set("entry", int(k) == s.entry);
+    if (int(k) == s.entry) o.set("open_decision", open_decision_json(s));
+    per_opening.push_back(o);
+  }
   summary.set("openings", per_opening);
   // the error where the camera shows the rim: at least kObservableCoverage of it within
   // kCoverageRadius of an edge point
   summary.set("boundary_error_mm_mean_observable", s.observable_error_mean);
   summary.set("observable_opening_frames", s.observable_samples);
-  if (opt.occlusion > 0) summary.set("recovery_frames_max", s.recovery_frames_max);
+  if (with_recovery) summary.set("recovery_frames_max", s.recovery_frames_max);
+  return summary;
+}
+
+/// JSON of a run: options, per-frame metrics and the summary.
+inline io::Json tracking_json(const TrackOptions& opt, const std::vector<FrameMetrics>& metrics,
+                              const TrackSummary& s, const std::vector<std::string>& names) {
+  const io::Json frames = metrics_frames_json(metrics, names);
+  const io::Json summary = summary_json(s, names, opt.occlusion > 0);
   return io::Json::object({{"garment", opt.category},
+                           {"size", opt.size},
                            {"scenario", opt.scenario},
                            {"seed", double(opt.seed)},
                            {"config", opt.config},

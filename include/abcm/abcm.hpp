@@ -13,6 +13,7 @@
 #include "core/constraints/planarity.hpp"
 #include "core/constraints/writhe.hpp"
 #include "core/geometry/particle_store.hpp"
+#include "core/geometry/plane_fit.hpp"
 #include "core/geometry/polygon.hpp"
 #include "core/geometry/rigid_motion.hpp"
 #include "core/geometry/writhe.hpp"

@@ -4,7 +4,9 @@
 /// truth (ground_truth.json); the layout is described in docs/simulation.md.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "../io/json.hpp"
 #include "camera.hpp"
@@ -104,6 +106,111 @@ io::Json frame_truth_to_json(const FrameTruth<Scalar>& gt) {
   j.set("skeleton", io::Json::object({{"center_table", io::matrix_to_json(gt.skeleton.center)},
                                       {"branches", branches}}));
   return j;
+}
+
+/// @brief A camera (intrinsics, pose) from a camera.json document (camera_to_json()).
+/// @throws io::JsonError at the offending value for a missing member, a wrong type, a
+/// non-positive focal length or image size, or a rotation that is not a rotation.
+template <class Scalar>
+Camera<Scalar> camera_from_json(const io::Json& j) {
+  if (!j.contains("format") || j.at("format").as_string() != "abcm-sim-camera")
+    throw j.error("not a camera document (\"format\": \"abcm-sim-camera\" expected)");
+  Camera<Scalar> cam;
+  const io::Json& k = j.at("intrinsics");
+  cam.intrinsics.width = int(k.at("width").as_int());
+  cam.intrinsics.height = int(k.at("height").as_int());
+  cam.intrinsics.fx = Scalar(k.at("fx").as_number());
+  cam.intrinsics.fy = Scalar(k.at("fy").as_number());
+  cam.intrinsics.cx = Scalar(k.at("cx").as_number());
+  cam.intrinsics.cy = Scalar(k.at("cy").as_number());
+  if (!(cam.intrinsics.fx > Scalar(0) && cam.intrinsics.fy > Scalar(0)) ||
+      cam.intrinsics.width < 1 || cam.intrinsics.height < 1)
+    throw k.error("intrinsics need fx, fy > 0 and a positive image size");
+  const io::Json& pose = j.at("camera_to_table");
+  cam.rotation = io::json_to_matrix<Scalar>(pose.at("rotation"), 3, 3);
+  cam.translation = io::json_to_matrix<Scalar>(pose.at("translation"), 3, 1);
+  const Eigen::Matrix<Scalar, 3, 3> rtr = cam.rotation.transpose() * cam.rotation;
+  if (!cam.rotation.allFinite() || !cam.translation.allFinite() ||
+      !((rtr - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() < Scalar(1e-4)) ||
+      !(cam.rotation.determinant() > Scalar(0)))
+    throw pose.at("rotation").error("camera_to_table: not a finite rotation and translation");
+  return cam;
+}
+
+/// @brief Reads camera.json (camera_from_json()). @throws io::IoError naming the file.
+template <class Scalar>
+Camera<Scalar> read_camera_json(const std::string& path) {
+  return camera_from_json<Scalar>(io::read_json(path));
+}
+
+/// @brief The ground truth of one frame from its JSON object (frame_truth_to_json()): frame,
+/// time, flat, grasped, hand, per opening name, entry, opening_size, loop_table, loop_camera
+/// (loop_image and visible when present) and the skeleton. `category` is not in the object
+/// (it is the document's): pass it.
+/// @throws io::JsonError at the offending value.
+template <class Scalar>
+FrameTruth<Scalar> frame_truth_from_json(const io::Json& j, const std::string& category = {}) {
+  FrameTruth<Scalar> gt;
+  gt.frame = int(j.at("frame").as_int());
+  gt.time = Scalar(j.at("time").as_number());
+  gt.category = category;
+  gt.flat = j.at("flat").as_bool();
+  gt.grasped = j.at("grasped").as_bool();
+  gt.hand = io::json_to_matrix<Scalar>(j.at("hand_table"), 3, 1);
+  for (const io::Json& oj : j.at("openings").as_array()) {
+    OpeningTruth<Scalar> o;
+    o.name = oj.at("name").as_string();
+    o.entry = oj.at("entry").as_bool();
+    o.opening_size = Scalar(oj.at("opening_size").as_number());
+    o.loop_table = io::json_to_matrix<Scalar>(oj.at("loop_table"), 3, -1);
+    o.loop_camera = io::json_to_matrix<Scalar>(oj.at("loop_camera"), 3, o.loop_table.cols());
+    if (o.loop_table.cols() < 3) throw oj.at("loop_table").error("a loop needs 3 points or more");
+    if (oj.contains("loop_image"))
+      o.loop_image = io::json_to_matrix<Scalar>(oj.at("loop_image"), 2, o.loop_table.cols());
+    if (oj.contains("visible"))
+      for (const io::Json& v : oj.at("visible").as_array())
+        o.visible.push_back(v.as_bool() ? 1 : 0);
+    gt.openings.push_back(std::move(o));
+  }
+  const io::Json& sk = j.at("skeleton");
+  gt.skeleton.center = io::json_to_matrix<Scalar>(sk.at("center_table"), 3, 1);
+  for (const io::Json& b : sk.at("branches").as_array()) {
+    gt.skeleton.openings.push_back(b.at("opening").as_string());
+    gt.skeleton.branches.push_back(io::json_to_matrix<Scalar>(b.at("points_table"), 3, -1));
+  }
+  return gt;
+}
+
+/// @brief A whole ground_truth.json: the run's description and every frame's truth.
+template <class Scalar>
+struct RecordingTruth {
+  std::string category, size, scenario;    ///< garment category, template size, scenario
+  std::uint64_t seed = 0;                  ///< scenario seed
+  std::vector<FrameTruth<Scalar>> frames;  ///< in file order (frames[k].frame is its index)
+  /// The truth of frame `frame`, or nullptr.
+  const FrameTruth<Scalar>* find(int frame) const {
+    for (const auto& f : frames)
+      if (f.frame == frame) return &f;
+    return nullptr;
+  }
+};
+
+/// @brief Reads ground_truth.json (`"format": "abcm-sim-ground-truth"`).
+/// @throws io::IoError naming the file, the position and the problem.
+template <class Scalar>
+RecordingTruth<Scalar> read_ground_truth(const std::string& path) {
+  const io::Json j = io::read_json(path);
+  if (!j.contains("format") || j.at("format").as_string() != "abcm-sim-ground-truth")
+    throw j.error("not a ground truth document (\"format\": \"abcm-sim-ground-truth\" expected)");
+  RecordingTruth<Scalar> r;
+  r.category = j.at("category").as_string();
+  r.size = j.contains("size") ? j.at("size").as_string() : std::string();
+  r.scenario = j.contains("scenario") ? j.at("scenario").as_string() : std::string();
+  r.seed = j.contains("seed") ? std::uint64_t(j.at("seed").as_int()) : 0;
+  for (const io::Json& f : j.at("frames").as_array())
+    r.frames.push_back(frame_truth_from_json<Scalar>(f, r.category));
+  if (r.frames.empty()) throw j.at("frames").error("no frames");
+  return r;
 }
 
 }  // namespace abcm::sim
