@@ -39,8 +39,8 @@ TEMPLATE_TEST_CASE("robust plane fit: the dominant plane despite 40 % outliers a
   const auto fit = abcm::robust_plane_fit(P);
   REQUIRE(fit.found);
   CHECK(fit.points == 5000);
-  CHECK(fit.inliers > 2900);
-  CHECK(fit.inliers < 3300);
+  CHECK(fit.inliers > 2600);  // within 4 mm (refine_distance) of the plane: 2 sigma
+  CHECK(fit.inliers < 3200);
   const double angle = std::acos(std::min(1.0, double(fit.plane.normal.dot(n))));
   CHECK(angle < 0.01);  // oriented towards the viewpoint (origin), within 0.6 degrees
   CHECK(std::abs(double(fit.plane.signed_distance(Vec3<S>(S(0), S(0), S(0.8))))) < 0.002);

@@ -23,7 +23,11 @@ struct RobustPlaneSettings {
   int iterations = 300;            ///< RANSAC hypotheses (three points each)
   std::size_t max_points = 20000;  ///< a regular subsample of at most this many finite points
   int refinements = 3;             ///< least-squares refits on the inliers of the previous fit
-  std::uint64_t seed = 1;          ///< the hypotheses' random sequence (deterministic)
+  /// Inlier distance of the refits after the first (0: `inlier_distance`): tighter than the
+  /// RANSAC tolerance, so that what lies on the plane (cloth on a table, a few mm high) does
+  /// not lift the fitted plane; about 2.5 sigma of the sensor noise.
+  Scalar refine_distance = Scalar(0.004);
+  std::uint64_t seed = 1;  ///< the hypotheses' random sequence (deterministic)
   /// The normal is oriented towards this point (the camera centre for camera-frame clouds).
   Vec3<Scalar> viewpoint = Vec3<Scalar>::Zero();
 };
@@ -104,8 +108,11 @@ RobustPlane<ScalarOf<Derived>> robust_plane_fit(
   Points3<S> inl(3, n);
   for (int r = 0; r <= settings.refinements; ++r) {
     Index m = 0;
+    const S d = r > 0 && settings.refine_distance > S(0) && settings.refine_distance < tol
+                    ? settings.refine_distance
+                    : tol;
     for (Index i = 0; i < n; ++i)
-      if (std::abs(best_n.dot(Q.col(i) - best_p)) <= tol) inl.col(m++) = Q.col(i);
+      if (std::abs(best_n.dot(Q.col(i) - best_p)) <= d) inl.col(m++) = Q.col(i);
     if (m < 3) break;
     out.inliers = std::size_t(m);
     out.plane = best_fit_plane(inl.leftCols(m));
