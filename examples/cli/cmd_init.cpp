@@ -113,6 +113,15 @@ int run_init(const std::vector<std::string>& args) {
     branches.push_back(pts);
   }
   skeleton.set("branches_image", branches);
+  if (metric) {  // the 3D skeleton (camera frame): with it the result is a tracking model
+    skeleton.set("center_camera",
+                 abcm::io::matrix_to_json(Eigen::Vector3d(R.transpose() * (geometry.center - t))));
+    abcm::io::Json b3 = abcm::io::Json::array();
+    for (const auto& b : geometry.branches)
+      b3.push_back(
+          abcm::io::matrix_to_json(abcm::Points3<double>(R.transpose() * (b.colwise() - t))));
+    skeleton.set("branches_camera", b3);
+  }
   const auto result = abcm::io::Json::object({{"category", r.category},
                                               {"scores", scores},
                                               {"metric", metric},
