@@ -11,6 +11,10 @@
 ///   runs one sweep (Solver::iterate). items_per_second counts constraints visited.
 /// - BM_GarmentSolve10/pants: Garment::solve() with 10 iterations (the per-frame budget of
 ///   the tracker), including the skeleton prediction, from the same perturbed state.
+/// - BM_GarmentSolve10Topology/<category>_{on,off}: the same for pants and the cap, side by
+///   side with (on, the default) and without (off) what keeps the topology: the
+///   segment-segment distances, the continuous non-penetration of the step to the perturbed
+///   state and of every sweep, and the uncoiling policy.
 #include <benchmark/benchmark.h>
 
 #include <abcm/abcm.hpp>
@@ -60,8 +64,33 @@ void BM_GarmentSolve10(benchmark::State& state, abcm::GarmentCategory category) 
   state.counters["constraints"] = static_cast<double>(garment.solver().size());
 }
 
+void BM_GarmentSolve10Topology(benchmark::State& state, abcm::GarmentCategory category,
+                               bool topology) {
+  abcm::GarmentParameters<S> params;
+  params.abcm.use_segment_distance = params.abcm.use_non_penetration =
+      params.abcm.use_uncoiling = topology;
+  abcm::Garment<S> garment(abcm::default_garment_geometry<S>(category), params);
+  const abcm::Points3<S> rest = garment.store().positions();
+  const abcm::Points3<S> start = perturbed(rest, S(0.004), 17u);
+  abcm::SolverSettings<S> settings;
+  settings.iterations = 10;
+  settings.measure = false;
+  for (auto _ : state) {
+    garment.store().positions() = rest;
+    garment.reset_reference();
+    garment.store().positions() = start;  // the vision step, checked by the non-penetration
+    benchmark::DoNotOptimize(garment.solve(settings));
+    benchmark::ClobberMemory();
+  }
+  state.counters["constraints"] = static_cast<double>(garment.solver().size());
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_GarmentSolve10Topology, pants_on, abcm::GarmentCategory::Pants, true);
+BENCHMARK_CAPTURE(BM_GarmentSolve10Topology, pants_off, abcm::GarmentCategory::Pants, false);
+BENCHMARK_CAPTURE(BM_GarmentSolve10Topology, cap_on, abcm::GarmentCategory::Cap, true);
+BENCHMARK_CAPTURE(BM_GarmentSolve10Topology, cap_off, abcm::GarmentCategory::Cap, false);
 BENCHMARK_CAPTURE(BM_GarmentIteration, pants, abcm::GarmentCategory::Pants);
 BENCHMARK_CAPTURE(BM_GarmentIteration, leg_warmer, abcm::GarmentCategory::LegWarmer);
 BENCHMARK_CAPTURE(BM_GarmentIteration, sweater, abcm::GarmentCategory::Sweater);

@@ -28,6 +28,7 @@
 #include "../config.hpp"
 #include "detail/writhe_kernels.hpp"
 #include "polygon.hpp"
+#include "segment.hpp"
 
 namespace abcm {
 
@@ -127,40 +128,6 @@ bool load_unit_coordinates(const Eigen::MatrixBase<Derived>& P, const double*& x
   return true;
 }
 
-/// Squared distance between segments [p0, p1] and [q0, q1] (Ericson, Real-Time
-/// Collision Detection, 5.1.9), robust for degenerate (point) segments.
-template <class S>
-S segment_distance_squared(const Vec3<S>& p0, const Vec3<S>& p1, const Vec3<S>& q0,
-                           const Vec3<S>& q1) {
-  const Vec3<S> d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const S a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  const S tiny = std::numeric_limits<S>::min();
-  auto clamp01 = [](S v) { return v < S(0) ? S(0) : (v > S(1) ? S(1) : v); };
-  S s(0), t(0);
-  if (a <= tiny && e <= tiny) return r.squaredNorm();
-  if (a <= tiny) {
-    t = clamp01(f / e);
-  } else {
-    const S c = d1.dot(r);
-    if (e <= tiny) {
-      s = clamp01(-c / a);
-    } else {
-      const S b = d1.dot(d2);
-      const S denom = a * e - b * b;
-      s = denom > S(0) ? clamp01((b * f - c * e) / denom) : S(0);
-      t = (b * s + f) / e;
-      if (t < S(0)) {
-        t = S(0);
-        s = clamp01(-c / a);
-      } else if (t > S(1)) {
-        t = S(1);
-        s = clamp01((b - c) / a);
-      }
-    }
-  }
-  return (p0 + d1 * s - (q0 + d2 * t)).squaredNorm();
-}
-
 }  // namespace detail
 
 /// @brief Exact writhe of a closed polygon: the Gauss integral of Eq. (11) evaluated
@@ -239,7 +206,7 @@ WritheResult<ScalarOf<Derived>> writhe_with_status(
   for (Index i = 0; i + 2 < m; ++i) {
     const Index jmax = i == 0 ? m - 2 : m - 1;
     for (Index j = i + 2; j <= jmax; ++j) {
-      const double d2 = detail::segment_distance_squared<double>(Q.col(i), Q.col(i + 1), Q.col(j),
+      const double d2 = segment_distance_squared<double>(Q.col(i), Q.col(i + 1), Q.col(j),
                                                                  Q.col(j + 1 == m ? 0 : j + 1));
       if (d2 < best) best = d2;
     }
@@ -582,7 +549,7 @@ CwfWrithe<ScalarOf<Derived>> writhe_cwf(const Eigen::MatrixBase<Derived>& P) {
   double clearance = std::numeric_limits<double>::infinity();
   for (Index i = 0; i + 2 < n; ++i)
     for (Index j = i + 2; j <= (i == 0 ? n - 2 : n - 1); ++j)
-      clearance = std::min(clearance, detail::segment_distance_squared<double>(
+      clearance = std::min(clearance, segment_distance_squared<double>(
                                           Q.col(i), Q.col(i + 1), Q.col(j), Q.col(next(j))));
   clearance = std::sqrt(clearance);
   if (!(clearance > 1e-12)) {

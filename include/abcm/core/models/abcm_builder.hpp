@@ -4,15 +4,19 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <stdexcept>
 
 #include "../constraints/angle.hpp"
 #include "../constraints/distance.hpp"
 #include "../constraints/min_distance.hpp"
 #include "../constraints/planarity.hpp"
+#include "../constraints/segment_distance.hpp"
 #include "../constraints/writhe.hpp"
 #include "../solver/solver.hpp"
 #include "boundary_component.hpp"
+#include "non_penetration.hpp"
 
 namespace abcm {
 
@@ -36,27 +40,44 @@ struct AbcmParameters {
   /// Minimum distance between non-adjacent points, as a fraction of the mean
   /// rest segment length (self-intersection guard); 0 disables the guard.
   Scalar min_distance_factor = Scalar(0.5);
+  /// Minimum distance between non-adjacent segments (SegmentDistanceConstraint), as a fraction
+  /// of the mean rest segment length (or the pair's initial distance when that is smaller);
+  /// 0 disables it.
+  Scalar segment_distance_factor = Scalar(0.5);
   bool use_distance = true;      ///< add the C1 distance constraints
   bool use_angle = true;         ///< add the C2 smoothness constraints
   bool use_min_distance = true;  ///< add the non-adjacent minimum distances
   bool use_planarity = true;     ///< add the C4 planarity constraint
   bool use_writhe = true;        ///< add the C3 writhe constraint (when the solver holds it)
-  ConstraintSettings<Scalar> distance_settings;      ///< strength / compliance of C1
-  ConstraintSettings<Scalar> angle_settings;         ///< strength / compliance of C2
-  ConstraintSettings<Scalar> min_distance_settings;  ///< strength / compliance of the guard
-  ConstraintSettings<Scalar> planarity_settings;     ///< strength / compliance of C4
-  ConstraintSettings<Scalar> writhe_settings;        ///< strength / compliance of C3
+  /// Add the segment-segment minimum distances (when the solver holds them).
+  bool use_segment_distance = true;
+  /// Continuous non-penetration (NonPenetration) of the chain in a model's solve (Garment):
+  /// no step lets a segment pass through another, so the writhe never jumps by 2.
+  bool use_non_penetration = true;
+  /// The uncoiling policy (UncoilingPolicy) in a model's solve (Garment): the planarity is
+  /// lowered while the chain is entangled (needs planarity and writhe).
+  bool use_uncoiling = true;
+  ConstraintSettings<Scalar> distance_settings;          ///< strength / compliance of C1
+  ConstraintSettings<Scalar> angle_settings;             ///< strength / compliance of C2
+  ConstraintSettings<Scalar> min_distance_settings;      ///< strength / compliance of the guard
+  ConstraintSettings<Scalar> planarity_settings;         ///< strength / compliance of C4
+  ConstraintSettings<Scalar> writhe_settings;            ///< strength / compliance of C3
+  ConstraintSettings<Scalar> segment_distance_settings;  ///< of the segment-segment guard
+  NonPenetrationSettings<Scalar> non_penetration;        ///< settings of the non-penetration
 
-  /// An unconstrained model (Fig. 6a, red): no constraint at all.
+  /// An unconstrained model (Fig. 6a, red): no constraint at all, no non-penetration.
   static AbcmParameters unconstrained() {
-    AbcmParameters p;
-    p.use_distance = p.use_angle = p.use_min_distance = p.use_planarity = p.use_writhe = false;
+    AbcmParameters p = without_entanglement_constraints();
+    p.use_distance = p.use_angle = p.use_min_distance = false;
     return p;
   }
-  /// Without entanglement constraints (Fig. 6b/c, red): no planarity, no writhe.
+  /// Without entanglement constraints (Fig. 6b/c, red): no planarity, no writhe, and nothing
+  /// that keeps the chain from passing through itself between vertices (no segment-segment
+  /// distance, no non-penetration, no uncoiling); the point-point guard stays.
   static AbcmParameters without_entanglement_constraints() {
     AbcmParameters p;
-    p.use_planarity = p.use_writhe = false;
+    p.use_planarity = p.use_writhe = p.use_segment_distance = false;
+    p.use_non_penetration = p.use_uncoiling = false;
     return p;
   }
 };
@@ -65,7 +86,8 @@ struct AbcmParameters {
 template <class Scalar>
 using AbcmSolver =
     Solver<PlanarityConstraint<Scalar>, WritheConstraint<Scalar>, AngleConstraint<Scalar>,
-           MinDistanceConstraint<Scalar>, DistanceConstraint<Scalar>>;
+           MinDistanceConstraint<Scalar>, SegmentDistanceConstraint<Scalar>,
+           DistanceConstraint<Scalar>>;
 
 /// @brief Adds the constraint set of Sec. IV for boundary component `bc` to `solver`,
 /// with rest lengths and arc length taken from the current positions in `store`.
@@ -75,7 +97,8 @@ using AbcmSolver =
 /// every vertex in three-colour order, so that consecutive projections touch
 /// different points; minimum distances
 /// between all non-adjacent pairs (`min_distance_factor` times the mean segment, or the
-/// pair's initial distance when that is smaller); one planarity constraint (C4, Eq. 15); one
+/// pair's initial distance when that is smaller); the same between all segments that share no
+/// point (`segment_distance_factor`); one planarity constraint (C4, Eq. 15); one
 /// writhe constraint (C3, Eq. 13, |Wr| <= max_writhe). A kind
 /// the solver does not hold is skipped.
 /// @throws std::invalid_argument for parameters out of range.
@@ -87,7 +110,8 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
   if (!(params.smoothness >= Scalar(0) && params.smoothness <= Scalar(1)) ||
       !(params.planarity >= Scalar(0) && params.planarity <= Scalar(1)) ||
       !(params.stretch_tolerance >= Scalar(0)) || !(params.min_distance_factor >= Scalar(0)) ||
-      !(params.max_writhe >= Scalar(0)))
+      !(params.max_writhe >= Scalar(0)) || !(params.segment_distance_factor >= Scalar(0)) ||
+      !(params.non_penetration.backoff > Scalar(0) && params.non_penetration.backoff < Scalar(1)))
     throw std::invalid_argument("abcm::add_abcm_constraints: k_s, k_Pl in [0,1], tolerances >= 0");
   const auto& x = store.positions();
   const Index n = bc.count;
@@ -128,6 +152,21 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
           const Index a = bc.particle(i), b = bc.particle(j);
           const Scalar d = std::min(dmin, Scalar((x.col(a) - x.col(b)).norm()));
           solver.add(MinDistanceConstraint<Scalar>{{a, b}, d, params.min_distance_settings});
+        }
+    }
+  }
+  if constexpr (SolverT::template holds<SegmentDistanceConstraint<Scalar>>) {
+    if (params.use_segment_distance && params.segment_distance_factor > Scalar(0) && n > 3) {
+      const Scalar dmin = params.segment_distance_factor * mean_segment;
+      for (Index i = 0; i < n; ++i)
+        for (Index j = i + 2; j < n; ++j) {
+          if (i == 0 && j == n - 1) continue;  // segment n-1 ends at point 0
+          const std::array<Index, 4> ids{bc.particle(i), bc.particle(i + 1), bc.particle(j),
+                                         bc.particle(j + 1)};
+          const Scalar d0 = std::sqrt(segment_distance_squared<Scalar>(
+              x.col(ids[0]), x.col(ids[1]), x.col(ids[2]), x.col(ids[3])));
+          solver.add(SegmentDistanceConstraint<Scalar>{ids, std::min(dmin, d0),
+                                                       params.segment_distance_settings});
         }
     }
   }

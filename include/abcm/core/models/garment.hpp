@@ -18,7 +18,9 @@
 #include "../solver/solver.hpp"
 #include "abcm_builder.hpp"
 #include "boundary_component.hpp"
+#include "non_penetration.hpp"
 #include "skeleton.hpp"
+#include "uncoiling.hpp"
 
 namespace abcm {
 
@@ -260,12 +262,40 @@ class Garment {
   ///
   /// With GarmentParameters::predict_skeleton (the default) the skeleton first follows the
   /// openings rigidly (follow_openings()); the state after solving is the reference of the
-  /// next prediction.
+  /// next prediction. With AbcmParameters::use_non_penetration (the default) no opening passes
+  /// through itself, neither by the motion since the previous solve (the vision step of a
+  /// tracker) nor by any sweep of this one (NonPenetration::solve(); last_non_penetration()
+  /// tells what it limited). With AbcmParameters::use_uncoiling an entangled opening
+  /// (|Wr| above its writhe bound) runs with lowered planarity until it has uncoiled
+  /// (UncoilingPolicy).
   SolverStatistics<Scalar> solve(const SolverSettings<Scalar>& settings = {}) {
     if (params_.predict_skeleton) follow_openings();
-    const SolverStatistics<Scalar> stats = solver_.solve(store_, settings);
+    const bool uncoil = uses_uncoiling();
+    if (uncoil)
+      for (auto& u : uncoiling_)
+        u.update(solver_, store_.positions());
+    const SolverStatistics<Scalar> stats = params_.abcm.use_non_penetration
+                                               ? guard_.solve(solver_, store_, settings)
+                                               : solver_.solve(store_, settings);
+    if (uncoil)
+      for (auto& u : uncoiling_)
+        u.update(solver_, store_.positions());
     reference_ = store_.positions();
     return stats;
+  }
+
+  /// @brief Makes the current state the reference of the next solve() (its skeleton prediction
+  /// and its non-penetration test), as after construction: call it after replacing the
+  /// positions wholesale (a re-initialisation), which must not count as one step.
+  void reset_reference() {
+    reference_ = store_.positions();
+    guard_.reset(store_.positions());
+  }
+  /// What the non-penetration limited in the last solve().
+  const NonPenetrationReport& last_non_penetration() const { return guard_.last_report(); }
+  /// True while opening `k` is entangled and runs with lowered planarity (use_uncoiling).
+  bool uncoiling(Index k) const {
+    return uses_uncoiling() && uncoiling_.at(std::size_t(k)).entangled();
   }
 
   /// @brief Moves every unpinned skeleton point by the best rigid motion (best_rigid_motion())
@@ -314,7 +344,15 @@ class Garment {
       add_attachment_constraints(s, store_, opening(a.opening).component, skeleton_, a.branch,
                                  params_.attachment);
     solver_ = std::move(s);
-    reference_ = store_.positions();
+    std::vector<BoundaryComponent> chains;
+    uncoiling_.clear();
+    for (const auto& o : openings_) {
+      chains.push_back(o.component);
+      uncoiling_.emplace_back(o.component);
+      uncoiling_.back().max_writhe = params_.abcm.max_writhe;
+    }
+    guard_ = NonPenetration<Scalar>(chains, params_.abcm.non_penetration);
+    reset_reference();
   }
   /// Replaces the parameters and rebuilds the constraints from the current positions.
   /// @throws std::invalid_argument for parameters out of range (the model is then unchanged).
@@ -351,8 +389,14 @@ class Garment {
   std::vector<GarmentOpening> openings_;
   Skeleton skeleton_;
   std::vector<Attachment> attachments_;
+  bool uses_uncoiling() const {
+    return params_.abcm.use_uncoiling && params_.abcm.use_planarity && params_.abcm.use_writhe;
+  }
+
   Solver solver_;
   Points3<Scalar> reference_;  // positions after the last solve (for follow_openings())
+  NonPenetration<Scalar> guard_;
+  std::vector<UncoilingPolicy<Scalar>> uncoiling_;  // one per opening
 };
 
 /// Double-precision garment.

@@ -151,6 +151,15 @@ class Solver {
   /// @param w M inverse masses.
   SolverStatistics<Scalar> solve(Positions& x, const InverseMasses& w,
                                  const SolverSettings<Scalar>& settings = {}) {
+    return solve(x, w, settings, [](Positions&) {});
+  }
+
+  /// @brief solve() that calls `after_sweep(x)` after every Gauss-Seidel sweep (before the
+  /// convergence test), for a step that must hold between sweeps, such as NonPenetration's
+  /// limit on how far the sweep moved the points (models/non_penetration.hpp).
+  template <class AfterSweep>
+  SolverStatistics<Scalar> solve(Positions& x, const InverseMasses& w,
+                                 const SolverSettings<Scalar>& settings, AfterSweep&& after_sweep) {
     ABCM_ASSERT(w.size() == x.cols(), "abcm::Solver::solve: one inverse mass per particle");
     ABCM_ASSERT(particles_needed_ <= x.cols(),
                 "abcm::Solver::solve: a constraint refers to a particle outside x");
@@ -164,6 +173,7 @@ class Solver {
       sweep_max = Scalar(0);
       std::size_t moved = 0;
       sweep(x, w, inv_dt2, sweep_max, moved);
+      after_sweep(x);
       stats.projections += moved;
       ++stats.iterations;
       if (!settings.measure && it == 0) stats.max_violation_before = sweep_max;

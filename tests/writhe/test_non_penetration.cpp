@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Continuous non-penetration (models/non_penetration.hpp): no step passes a chain through
+// itself, so the writhe never jumps by 2; the way out for an entangled chain; the Garment
+// and builder wiring.
+#include <abcm/abcm.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+namespace {
+
+using abcm::Index;
+using abcm::Points3;
+constexpr double kPi = 3.14159265358979323846;
+
+// A figure-eight (lemniscate of Gerono) whose strands cross at the origin, the strand of
+// t = pi/2 at height +h, the one of t = 3 pi/2 at -h; no vertex at the crossing.
+template <class S>
+Points3<S> figure_eight(int n, double h) {
+  Points3<S> P(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * kPi * (k + 0.37) / n;
+    P.col(k) << S(0.1 * std::cos(t)), S(0.1 * std::sin(t) * std::cos(t)), S(h * std::sin(t));
+  }
+  return P;
+}
+
+// The even integer of Fuller's theorem, (Wr - Wr mod 2) / 2: it changes exactly when the chain
+// passes through itself.
+template <class P>
+double passage_integer(const P& chain) {
+  return std::round((abcm::writhe(chain) - abcm::writhe_mod2(chain)) / 2);
+}
+
+// True when some pair of non-adjacent segments crosses on the way from `a` to `b` (brute force).
+template <class S>
+bool any_crossing(const Points3<S>& a, const Points3<S>& b) {
+  const Index n = a.cols();
+  for (Index i = 0; i < n; ++i)
+    for (Index j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const Index i1 = (i + 1) % n, j1 = (j + 1) % n;
+      if (abcm::segments_cross_during_motion<S>(a.col(i), a.col(i1), a.col(j), a.col(j1),
+                                                b.col(i), b.col(i1), b.col(j), b.col(j1))
+              .crosses)
+        return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("non-penetration stops a strand passage", "[writhe][non_penetration]", float,
+                   double) {
+  using S = TestType;
+  const Points3<S> before = figure_eight<S>(40, 0.01);
+  Points3<S> x = figure_eight<S>(40, -0.01);  // every z flipped: the strands pass at the origin
+  REQUIRE(any_crossing(before, x));
+  REQUIRE(passage_integer(before) != passage_integer(x));  // without the guard: a passage
+  abcm::NonPenetration<S> guard({abcm::BoundaryComponent{0, 40}});
+  const abcm::VecX<S> w = abcm::VecX<S>::Ones(40);
+  const abcm::NonPenetrationReport r = guard.resolve(before, x, w);
+  CHECK(r.crossings >= 1);
+  CHECK(r.limited_points >= 4);
+  CHECK(r.limited_points < 40);  // only the points near the crossing are held back
+  CHECK(r.unresolved == 0);
+  CHECK_FALSE(any_crossing(before, x));
+  CHECK(passage_integer(x) == passage_integer(before));
+  CHECK(x.allFinite());
+  // far from the crossing the step is kept
+  const Points3<S> flipped = figure_eight<S>(40, -0.01);
+  CHECK(double((x.col(0) - flipped.col(0)).norm()) < 1e-6);
+  // pinned points keep their motion; the others give way
+  Points3<S> y = flipped;
+  abcm::VecX<S> wp = w;
+  for (Index k = 0; k < 40; k += 2)
+    wp[k] = S(0);
+  guard.resolve(before, y, wp);
+  for (Index k = 0; k < 40; k += 2)
+    CHECK((y.col(k) - flipped.col(k)).norm() == S(0));
+}
+
+TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_penetration]") {
+  // A figure-eight whose points take random steps of up to a segment length for 300 frames.
+  const int n = 40;
+  Points3<double> guarded = figure_eight<double>(n, 0.01), free = guarded;
+  const double k0 = passage_integer(guarded);
+  abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
+  const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  int crossings = 0, free_passages = 0;
+  bool guarded_passage = false;
+  double last_free = k0;
+  for (int f = 0; f < 300; ++f) {
+    Points3<double> step(3, n);
+    for (Index k = 0; k < n; ++k)
+      step.col(k) << u(rng), u(rng), 0.5 * u(rng);
+    const Points3<double> prev = guarded;
+    guarded += step;
+    free += step;
+    crossings += guard.resolve(prev, guarded, w).crossings;
+    if (passage_integer(guarded) != k0) guarded_passage = true;
+    const double kf = passage_integer(free);
+    if (kf != last_free) ++free_passages;
+    last_free = kf;
+    // keep the unguarded chain from drifting apart: pull both to the figure-eight
+    const Points3<double> rest = figure_eight<double>(n, 0.01);
+    free += 0.2 * (rest - free);
+    const Points3<double> pre = guarded;
+    guarded += 0.2 * (rest - guarded);
+    crossings += guard.resolve(pre, guarded, w).crossings;
+  }
+  INFO("crossings stopped " << crossings << ", passages of the unguarded chain " << free_passages);
+  CHECK(free_passages > 0);  // the walk does pass strands through each other...
+  CHECK(crossings > 0);      // ...and the guard saw such steps...
+  CHECK_FALSE(guarded_passage);  // ...and stopped every one
+}
+
+TEST_CASE("non-penetration in the solver sweeps", "[writhe][non_penetration]") {
+  // The figure-eight squeezed flat by a full-strength planarity constraint: without the guard
+  // the sweeps press one strand through the other.
+  auto run = [](bool guarded) {
+    abcm::ParticleStore<double> store;
+    const auto bc = abcm::add_boundary_component(store, figure_eight<double>(40, 0.01));
+    abcm::AbcmSolver<double> solver;
+    abcm::AbcmParameters<double> p;
+    p.use_writhe = false;
+    p.use_min_distance = p.use_segment_distance = false;
+    p.planarity = 1.0;
+    abcm::add_abcm_constraints(solver, store, bc, p);
+    abcm::NonPenetration<double> guard({bc});
+    const double k0 = passage_integer(bc.points(store));
+    bool passage = false;
+    for (int f = 0; f < 20; ++f) {
+      // a vision-like step pushing the upper strand down
+      for (Index k = 0; k < 40; ++k)
+        if (store.positions()(2, k) > 0) store.positions()(2, k) -= 0.004;
+      if (guarded)
+        guard.solve(solver, store);
+      else
+        solver.solve(store);
+      passage = passage || passage_integer(bc.points(store)) != k0;
+    }
+    return passage;
+  };
+  CHECK(run(false));
+  CHECK_FALSE(run(true));
+}
+
+TEST_CASE("non-penetration: the way out of an entangled chain", "[writhe][non_penetration]") {
+  // The figure-eight with its upper strand pushed down through the lower one near the crossing
+  // (|Wr| > 1): the step back lowers |Wr| by about 2 and is allowed (the way out); the step
+  // into it is stopped.
+  const int n = 40;
+  const Points3<double> a = figure_eight<double>(n, 0.01);
+  Points3<double> b = a;
+  for (Index k = 0; k < n; ++k)
+    if (a(2, k) > 0.009) b(2, k) = -0.02;
+  const double wa = abcm::writhe(a), wb = abcm::writhe(b);
+  INFO("Wr " << wa << " -> " << wb);
+  REQUIRE(any_crossing(a, b));
+  REQUIRE(std::abs(wb) > 1.0);
+  REQUIRE(std::abs(wa) < std::abs(wb) - 1.0);
+  abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
+  const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
+  Points3<double> x = a;
+  const auto r = guard.resolve(b, x, w);
+  CHECK(r.untangled == 1);
+  CHECK((x - a).norm() == 0.0);  // the untangling step is kept whole
+  x = b;
+  const auto r2 = guard.resolve(a, x, w);
+  CHECK(r2.untangled == 0);
+  CHECK(r2.crossings >= 1);
+  CHECK_FALSE(any_crossing(a, x));
+  guard.settings.untangle_writhe = 0;  // never: the way back is stopped too
+  x = a;
+  CHECK(guard.resolve(b, x, w).untangled == 0);
+  CHECK_FALSE(any_crossing(b, x));
+}
+
+TEST_CASE("garment: non-penetration on by default, off when unconstrained",
+          "[writhe][non_penetration]") {
+  abcm::GarmentGeometry<double> g;
+  g.category = abcm::GarmentCategory::Cap;
+  g.openings.push_back({"rim", figure_eight<double>(40, 0.01)});
+  g.center = Eigen::Vector3d(0, 0, 0.1);
+  g.branches.push_back(Points3<double>(Eigen::Vector3d(0, 0, 0.02)));
+  for (bool constrained : {true, false}) {
+    abcm::GarmentParameters<double> p;
+    if (!constrained) {
+      p.abcm = abcm::AbcmParameters<double>::unconstrained();
+      p.attachment.use_connectedness = p.attachment.use_alignment = false;
+    }
+    abcm::Garment<double> garment(g, p);
+    CHECK(garment.solver().constraints<abcm::SegmentDistanceConstraint<double>>().empty() ==
+          !constrained);
+    auto P = garment.opening_points(0);
+    const double k0 = passage_integer(P);
+    for (Index k = 0; k < P.cols(); ++k)
+      P(2, k) = -P(2, k);  // a vision step through the crossing
+    garment.solve();
+    INFO("constrained " << constrained);
+    CHECK((passage_integer(garment.opening_points(0)) == k0) == constrained);
+    CHECK((garment.last_non_penetration().crossings > 0) == constrained);
+  }
+}
