@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Writhe benchmarks (issue 3): exact value, value + gradient, and the CWF route,
-// on a (2,3) torus knot with N points. items_per_second counts segment pairs.
+// on a (2,3) torus knot with N points. items_per_second counts segment pairs; and the
+// continuous non-penetration step (issue 11).
 #include <benchmark/benchmark.h>
 
 #include <abcm/abcm.hpp>
@@ -91,3 +92,25 @@ void BM_WritheTracked(benchmark::State& state) {
 BENCHMARK(BM_WritheTracked)->RangeMultiplier(4)->Range(16, 1024);
 
 }  // namespace
+
+// NonPenetration::resolve() for one step of a torus knot of N points: every point moved by
+// up to 2 % of the mean segment length (fixed pattern), no passage to stop; the broad phase
+// and the narrow tests of the nearby pairs. items_per_second counts segments.
+void BM_NonPenetrationStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto before = torus_knot(n);
+  const double step = 0.02 * abcm::arc_length(before) / n;
+  abcm::Points3<double> after = before;
+  for (int k = 0; k < n; ++k)
+    after.col(k) += step * Eigen::Vector3d(std::sin(k), std::cos(3.0 * k), std::sin(7.0 * k));
+  abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
+  const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
+  abcm::Points3<double> x = after;
+  for (auto _ : state) {
+    x = after;
+    benchmark::DoNotOptimize(guard.resolve(before, x, w));
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
+}
+BENCHMARK(BM_NonPenetrationStep)->RangeMultiplier(2)->Range(16, 1024);

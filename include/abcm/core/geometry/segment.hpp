@@ -170,8 +170,7 @@ SegmentCrossing segments_cross_during_motion(const Vec3<Scalar>& p0, const Vec3<
   } else if (std::abs(qb) > 1e-300) {
     add_cut(-qc / qb);
   }
-  cuts[nc++] = 1;
-  std::sort(cuts, cuts + nc);
+  cuts[nc++] = 1;  // in increasing order: 0, the stationary points (smaller first), 1
   for (int k = 0; k + 1 < nc; ++k) {
     const double ta = cuts[k], tb = cuts[k + 1];
     const double fa = detail::cubic(c, ta), fb = detail::cubic(c, tb);
