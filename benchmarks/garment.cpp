@@ -67,8 +67,8 @@ void BM_GarmentSolve10(benchmark::State& state, abcm::GarmentCategory category) 
 void BM_GarmentSolve10Topology(benchmark::State& state, abcm::GarmentCategory category,
                                bool topology) {
   abcm::GarmentParameters<S> params;
-  params.abcm.use_segment_distance = params.abcm.use_non_penetration =
-      params.abcm.use_uncoiling = topology;
+  params.abcm.use_segment_distance = params.abcm.use_non_penetration = params.abcm.use_uncoiling =
+      topology;
   abcm::Garment<S> garment(abcm::default_garment_geometry<S>(category), params);
   const abcm::Points3<S> rest = garment.store().positions();
   const abcm::Points3<S> start = perturbed(rest, S(0.004), 17u);

@@ -79,8 +79,8 @@ TEMPLATE_TEST_CASE("closest points of two segments", "[core][segment]", float, d
     if (trial % 4 == 1) p[3] = p[2] + 0.7 * (p[1] - p[0]);  // parallel
     if (trial % 4 == 2) p[1] = p[0];                        // a point
     if (trial % 8 == 3) p[3] = p[2];                        // a point
-    const auto cp = abcm::closest_points<S>(p[0].cast<S>(), p[1].cast<S>(), p[2].cast<S>(),
-                                            p[3].cast<S>());
+    const auto cp =
+        abcm::closest_points<S>(p[0].cast<S>(), p[1].cast<S>(), p[2].cast<S>(), p[3].cast<S>());
     const double ref = brute_distance(p[0], p[1], p[2], p[3]);
     INFO("trial " << trial);
     REQUIRE(std::isfinite(double(cp.distance_squared)));
@@ -168,7 +168,8 @@ TEMPLATE_TEST_CASE("moving segments: crossing test", "[core][segment]", float, d
   const V q0(S(0), S(-1), S(0.5)), q1(S(0), S(1), S(0.5));
   // q moves down through p: crosses at time 0.5 / 0.8
   const V down(S(0), S(0), S(-0.8));
-  auto c = abcm::segments_cross_during_motion<S>(p0, p1, q0, q1, p0, p1, V(q0 + down), V(q1 + down));
+  auto c =
+      abcm::segments_cross_during_motion<S>(p0, p1, q0, q1, p0, p1, V(q0 + down), V(q1 + down));
   CHECK(c.crosses);
   CHECK(c.time == Approx(0.625).margin(1e-6));
   // the same motion stopping short, and moving beside p (the lines cross outside p)
@@ -182,8 +183,8 @@ TEMPLATE_TEST_CASE("moving segments: crossing test", "[core][segment]", float, d
                   .crosses);
   // both move: p up, q down, meeting at time 0.5
   const V up(S(0), S(0), S(0.4));
-  c = abcm::segments_cross_during_motion<S>(p0, p1, q0, q1, V(p0 + up), V(p1 + up),
-                                            V(q0 - up), V(q1 - up));
+  c = abcm::segments_cross_during_motion<S>(p0, p1, q0, q1, V(p0 + up), V(p1 + up), V(q0 - up),
+                                            V(q1 - up));
   CHECK(c.crosses);
   CHECK(c.time == Approx(0.625).margin(1e-6));
   // a tilting segment that sweeps through p, while p turns (cubic volume)
@@ -195,12 +196,12 @@ TEMPLATE_TEST_CASE("moving segments: crossing test", "[core][segment]", float, d
   // no motion, parallel motion and motion within one plane away from each other
   CHECK_FALSE(abcm::segments_cross_during_motion<S>(p0, p1, q0, q1, p0, p1, q0, q1).crosses);
   const V a0(S(-1), S(0.5), S(0)), a1(S(1), S(0.5), S(0)), slide(S(0.3), S(0.1), S(0));
-  CHECK_FALSE(abcm::segments_cross_during_motion<S>(p0, p1, a0, a1, p0, p1, V(a0 + slide),
-                                                    V(a1 + slide))
-                  .crosses);
+  CHECK_FALSE(
+      abcm::segments_cross_during_motion<S>(p0, p1, a0, a1, p0, p1, V(a0 + slide), V(a1 + slide))
+          .crosses);
   // within one plane: a short segment sliding across p
   const V b0(S(0), S(0.5), S(0)), b1(S(0), S(0.3), S(0)), across(S(0), S(-0.8), S(0));
-  CHECK(abcm::segments_cross_during_motion<S>(p0, p1, b0, b1, p0, p1, V(b0 + across),
-                                              V(b1 + across))
-            .crosses);
+  CHECK(
+      abcm::segments_cross_during_motion<S>(p0, p1, b0, b1, p0, p1, V(b0 + across), V(b1 + across))
+          .crosses);
 }

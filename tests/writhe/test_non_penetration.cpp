@@ -40,8 +40,8 @@ bool any_crossing(const Points3<S>& a, const Points3<S>& b) {
     for (Index j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;
       const Index i1 = (i + 1) % n, j1 = (j + 1) % n;
-      if (abcm::segments_cross_during_motion<S>(a.col(i), a.col(i1), a.col(j), a.col(j1),
-                                                b.col(i), b.col(i1), b.col(j), b.col(j1))
+      if (abcm::segments_cross_during_motion<S>(a.col(i), a.col(i1), a.col(j), a.col(j1), b.col(i),
+                                                b.col(i1), b.col(j), b.col(j1))
               .crosses)
         return true;
     }
@@ -112,8 +112,8 @@ TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_pe
     crossings += guard.resolve(pre, guarded, w).crossings;
   }
   INFO("crossings stopped " << crossings << ", passages of the unguarded chain " << free_passages);
-  CHECK(free_passages > 0);  // the walk does pass strands through each other...
-  CHECK(crossings > 0);      // ...and the guard saw such steps...
+  CHECK(free_passages > 0);      // the walk does pass strands through each other...
+  CHECK(crossings > 0);          // ...and the guard saw such steps...
   CHECK_FALSE(guarded_passage);  // ...and stopped every one
 }
 

@@ -83,7 +83,9 @@ struct SegmentCrossing {
 
 namespace detail {
 /// Cubic \f$ c_0 + c_1 t + c_2 t^2 + c_3 t^3 \f$ at t.
-inline double cubic(const double* c, double t) { return c[0] + t * (c[1] + t * (c[2] + t * c[3])); }
+inline double cubic(const double* c, double t) {
+  return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+}
 
 /// A root of the cubic in [a, b], given a strict sign change there (bisection, to the
 /// precision of double).

@@ -207,7 +207,7 @@ WritheResult<ScalarOf<Derived>> writhe_with_status(
     const Index jmax = i == 0 ? m - 2 : m - 1;
     for (Index j = i + 2; j <= jmax; ++j) {
       const double d2 = segment_distance_squared<double>(Q.col(i), Q.col(i + 1), Q.col(j),
-                                                                 Q.col(j + 1 == m ? 0 : j + 1));
+                                                         Q.col(j + 1 == m ? 0 : j + 1));
       if (d2 < best) best = d2;
     }
   }
@@ -549,8 +549,8 @@ CwfWrithe<ScalarOf<Derived>> writhe_cwf(const Eigen::MatrixBase<Derived>& P) {
   double clearance = std::numeric_limits<double>::infinity();
   for (Index i = 0; i + 2 < n; ++i)
     for (Index j = i + 2; j <= (i == 0 ? n - 2 : n - 1); ++j)
-      clearance = std::min(clearance, segment_distance_squared<double>(
-                                          Q.col(i), Q.col(i + 1), Q.col(j), Q.col(next(j))));
+      clearance = std::min(clearance, segment_distance_squared<double>(Q.col(i), Q.col(i + 1),
+                                                                       Q.col(j), Q.col(next(j))));
   clearance = std::sqrt(clearance);
   if (!(clearance > 1e-12)) {
     out.status = WritheStatus::SelfIntersecting;

@@ -84,10 +84,9 @@ struct AbcmParameters {
 
 /// @brief The solver type holding every local ABCM constraint kind.
 template <class Scalar>
-using AbcmSolver =
-    Solver<PlanarityConstraint<Scalar>, WritheConstraint<Scalar>, AngleConstraint<Scalar>,
-           MinDistanceConstraint<Scalar>, SegmentDistanceConstraint<Scalar>,
-           DistanceConstraint<Scalar>>;
+using AbcmSolver = Solver<PlanarityConstraint<Scalar>, WritheConstraint<Scalar>,
+                          AngleConstraint<Scalar>, MinDistanceConstraint<Scalar>,
+                          SegmentDistanceConstraint<Scalar>, DistanceConstraint<Scalar>>;
 
 /// @brief Adds the constraint set of Sec. IV for boundary component `bc` to `solver`,
 /// with rest lengths and arc length taken from the current positions in `store`.

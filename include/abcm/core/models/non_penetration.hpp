@@ -36,16 +36,17 @@ struct NonPenetrationSettings {
   /// when it lowers \f$ |Wr| \f$ by more than 1 (a passage changes Wr by \f$ \pm 2 \f$, so it
   /// undoes a wrong one). 0 = never allowed.
   Scalar untangle_writhe = Scalar(1);
-  /// Two segments meet when coplanar closer than this times the longer one (segments_cross_during_motion()).
+  /// Two segments meet when coplanar closer than this times the longer one
+  /// (segments_cross_during_motion()).
   double tolerance = 1e-6;
 };
 
 /// @brief What NonPenetration did (one resolve(), or summed over one solve()).
 struct NonPenetrationReport {
-  int crossings = 0;        ///< segment pairs whose step would have crossed (first round)
-  int limited_points = 0;   ///< points whose step was shortened or reverted
-  int untangled = 0;        ///< chains allowed to pass through themselves to lower |Wr|
-  int unresolved = 0;       ///< crossings that could not be prevented (every point pinned)
+  int crossings = 0;       ///< segment pairs whose step would have crossed (first round)
+  int limited_points = 0;  ///< points whose step was shortened or reverted
+  int untangled = 0;       ///< chains allowed to pass through themselves to lower |Wr|
+  int unresolved = 0;      ///< crossings that could not be prevented (every point pinned)
   /// Adds `o` to this.
   NonPenetrationReport& operator+=(const NonPenetrationReport& o) {
     crossings += o.crossings;
@@ -128,8 +129,7 @@ class NonPenetration {
         for (Index p : {cr.a->i, cr.a->j, cr.b->i, cr.b->j}) {
           if (!(w[p] > Scalar(0))) continue;
           const Scalar next =
-              revert ? Scalar(0)
-                     : alpha_[p] * Scalar(cr.time) * (Scalar(1) - settings.backoff);
+              revert ? Scalar(0) : alpha_[p] * Scalar(cr.time) * (Scalar(1) - settings.backoff);
           if (next < alpha_[p]) {
             if (alpha_[p] == Scalar(1)) ++report.limited_points;
             alpha_[p] = next;
