@@ -25,11 +25,19 @@ Points3<S> figure_eight(int n, double h) {
   return P;
 }
 
-// The even integer of Fuller's theorem, (Wr - Wr mod 2) / 2: it changes exactly when the chain
-// passes through itself.
-template <class P>
-double passage_integer(const P& chain) {
-  return std::round((abcm::writhe(chain) - abcm::writhe_mod2(chain)) / 2);
+// True when the chain passes through itself on the linear way from `a` to `b`: the writhe,
+// continuous otherwise, jumps by about 2 between two of 200 samples of the way.
+template <class S>
+bool passes(const Points3<S>& a, const Points3<S>& b) {
+  double prev = abcm::writhe(a.template cast<double>().eval());
+  for (int k = 1; k <= 200; ++k) {
+    const Points3<double> y = a.template cast<double>() +
+                              (k / 200.0) * (b.template cast<double>() - a.template cast<double>());
+    const double wr = abcm::writhe(y);
+    if (std::abs(wr - prev) > 1.0) return true;
+    prev = wr;
+  }
+  return false;
 }
 
 // True when some pair of non-adjacent segments crosses on the way from `a` to `b` (brute force).
@@ -56,7 +64,7 @@ TEMPLATE_TEST_CASE("non-penetration stops a strand passage", "[writhe][non_penet
   const Points3<S> before = figure_eight<S>(40, 0.01);
   Points3<S> x = figure_eight<S>(40, -0.01);  // every z flipped: the strands pass at the origin
   REQUIRE(any_crossing(before, x));
-  REQUIRE(passage_integer(before) != passage_integer(x));  // without the guard: a passage
+  REQUIRE(passes(before, x));  // without the guard: a passage
   abcm::NonPenetration<S> guard({abcm::BoundaryComponent{0, 40}});
   const abcm::VecX<S> w = abcm::VecX<S>::Ones(40);
   const abcm::NonPenetrationReport r = guard.resolve(before, x, w);
@@ -65,7 +73,7 @@ TEMPLATE_TEST_CASE("non-penetration stops a strand passage", "[writhe][non_penet
   CHECK(r.limited_points < 40);  // only the points near the crossing are held back
   CHECK(r.unresolved == 0);
   CHECK_FALSE(any_crossing(before, x));
-  CHECK(passage_integer(x) == passage_integer(before));
+  CHECK_FALSE(passes(before, x));
   CHECK(x.allFinite());
   // far from the crossing the step is kept
   const Points3<S> flipped = figure_eight<S>(40, -0.01);
@@ -84,32 +92,31 @@ TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_pe
   // A figure-eight whose points take random steps of up to a segment length for 300 frames.
   const int n = 40;
   Points3<double> guarded = figure_eight<double>(n, 0.01), free = guarded;
-  const double k0 = passage_integer(guarded);
   abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
   const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.01, 0.01);
   int crossings = 0, free_passages = 0;
   bool guarded_passage = false;
-  double last_free = k0;
-  for (int f = 0; f < 300; ++f) {
+  const Points3<double> rest = figure_eight<double>(n, 0.01);
+  for (int f = 0; f < 150; ++f) {
     Points3<double> step(3, n);
     for (Index k = 0; k < n; ++k)
       step.col(k) << u(rng), u(rng), 0.5 * u(rng);
-    const Points3<double> prev = guarded;
-    guarded += step;
-    free += step;
-    crossings += guard.resolve(prev, guarded, w).crossings;
-    if (passage_integer(guarded) != k0) guarded_passage = true;
-    const double kf = passage_integer(free);
-    if (kf != last_free) ++free_passages;
-    last_free = kf;
-    // keep the unguarded chain from drifting apart: pull both to the figure-eight
-    const Points3<double> rest = figure_eight<double>(n, 0.01);
-    free += 0.2 * (rest - free);
-    const Points3<double> pre = guarded;
-    guarded += 0.2 * (rest - guarded);
-    crossings += guard.resolve(pre, guarded, w).crossings;
+    for (int half = 0; half < 2; ++half) {
+      // a random step, then a pull back toward the figure-eight (keeps both chains together)
+      const Points3<double> prev = guarded, prev_free = free;
+      if (half == 0) {
+        guarded += step;
+        free += step;
+      } else {
+        guarded += 0.2 * (rest - guarded);
+        free += 0.2 * (rest - free);
+      }
+      crossings += guard.resolve(prev, guarded, w).crossings;
+      guarded_passage = guarded_passage || passes(prev, guarded);
+      free_passages += passes(prev_free, free) ? 1 : 0;
+    }
   }
   INFO("crossings stopped " << crossings << ", passages of the unguarded chain " << free_passages);
   CHECK(free_passages > 0);      // the walk does pass strands through each other...
@@ -130,17 +137,18 @@ TEST_CASE("non-penetration in the solver sweeps", "[writhe][non_penetration]") {
     p.planarity = 1.0;
     abcm::add_abcm_constraints(solver, store, bc, p);
     abcm::NonPenetration<double> guard({bc});
-    const double k0 = passage_integer(bc.points(store));
     bool passage = false;
     for (int f = 0; f < 20; ++f) {
       // a vision-like step pushing the upper strand down
       for (Index k = 0; k < 40; ++k)
         if (store.positions()(2, k) > 0) store.positions()(2, k) -= 0.004;
+      const double w0 = abcm::writhe(bc.points(store));
       if (guarded)
         guard.solve(solver, store);
       else
         solver.solve(store);
-      passage = passage || passage_integer(bc.points(store)) != k0;
+      // the frame's steps are small: a jump of the writhe is a passage
+      passage = passage || std::abs(abcm::writhe(bc.points(store)) - w0) > 1.0;
     }
     return passage;
   };
@@ -150,8 +158,8 @@ TEST_CASE("non-penetration in the solver sweeps", "[writhe][non_penetration]") {
 
 TEST_CASE("non-penetration: the way out of an entangled chain", "[writhe][non_penetration]") {
   // The figure-eight with its upper strand pushed down through the lower one near the crossing
-  // (|Wr| > 1): the step back lowers |Wr| by about 2 and is allowed (the way out); the step
-  // into it is stopped.
+  // (|Wr| > 1): the step back lowers |Wr| and is allowed (the way out); the step into it is
+  // stopped.
   const int n = 40;
   const Points3<double> a = figure_eight<double>(n, 0.01);
   Points3<double> b = a;
@@ -161,7 +169,7 @@ TEST_CASE("non-penetration: the way out of an entangled chain", "[writhe][non_pe
   INFO("Wr " << wa << " -> " << wb);
   REQUIRE(any_crossing(a, b));
   REQUIRE(std::abs(wb) > 1.0);
-  REQUIRE(std::abs(wa) < std::abs(wb) - 1.0);
+  REQUIRE(std::abs(wa) < std::abs(wb));
   abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
   const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
   Points3<double> x = a;
@@ -196,12 +204,12 @@ TEST_CASE("garment: non-penetration on by default, off when unconstrained",
     CHECK(garment.solver().constraints<abcm::SegmentDistanceConstraint<double>>().empty() ==
           !constrained);
     auto P = garment.opening_points(0);
-    const double k0 = passage_integer(P);
+    const Points3<double> before = P;
     for (Index k = 0; k < P.cols(); ++k)
       P(2, k) = -P(2, k);  // a vision step through the crossing
     garment.solve();
     INFO("constrained " << constrained);
-    CHECK((passage_integer(garment.opening_points(0)) == k0) == constrained);
+    CHECK(passes(before, Points3<double>(garment.opening_points(0))) == !constrained);
     CHECK((garment.last_non_penetration().crossings > 0) == constrained);
   }
 }

@@ -146,6 +146,8 @@ UncoilRun run_uncoiling(bool with_policy, int frames) {
   abcm::AbcmSolver<double> solver;
   abcm::AbcmParameters<double> params;
   params.planarity = 0.95;
+  // without the segment guard, which keeps the squeezed strands apart by itself
+  params.use_segment_distance = false;
   abcm::add_abcm_constraints(solver, store, bc, params);
   abcm::UncoilingPolicy<double> policy(bc);
   abcm::SolverSettings<double> settings;

@@ -33,8 +33,8 @@ struct NonPenetrationSettings {
   /// The way out for a chain that is already entangled (at initialisation, after a
   /// re-initialisation, or an earlier passage by pinned points): while \f$ |Wr| > \f$
   /// untangle_writhe before the step, a step that passes the chain through itself is allowed
-  /// when it lowers \f$ |Wr| \f$ by more than 1 (a passage changes Wr by \f$ \pm 2 \f$, so it
-  /// undoes a wrong one). 0 = never allowed.
+  /// when it lowers \f$ |Wr| \f$ (a passage changes Wr by \f$ \pm 2 \f$: above 1, one toward
+  /// 0 undoes a wrong one). 0 = never allowed.
   Scalar untangle_writhe = Scalar(1);
   /// Two segments meet when coplanar closer than this times the longer one
   /// (segments_cross_during_motion()).
@@ -239,7 +239,7 @@ class NonPenetration {
         const BoundaryComponent& bc = chains_[std::size_t(c)];
         const Scalar wb = abs(writhe(before.middleCols(bc.first, bc.count)));
         if (wb > settings.untangle_writhe &&
-            abs(writhe(target_.middleCols(bc.first, bc.count))) < wb - Scalar(1))
+            abs(writhe(target_.middleCols(bc.first, bc.count))) < wb)
           st = 1;
       }
     }
