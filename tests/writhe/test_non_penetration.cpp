@@ -89,7 +89,7 @@ TEMPLATE_TEST_CASE("non-penetration stops a strand passage", "[writhe][non_penet
 }
 
 TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_penetration]") {
-  // A figure-eight whose points take random steps of up to a segment length for 300 frames.
+  // A figure-eight whose points take random steps of up to a segment length for 150 frames.
   const int n = 40;
   Points3<double> guarded = figure_eight<double>(n, 0.01), free = guarded;
   abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
