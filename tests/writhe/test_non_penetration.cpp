@@ -26,13 +26,13 @@ Points3<S> figure_eight(int n, double h) {
 }
 
 // True when the chain passes through itself on the linear way from `a` to `b`: the writhe,
-// continuous otherwise, jumps by about 2 between two of 200 samples of the way.
+// continuous otherwise, jumps by about 2 between two of 199 samples of the way.
 template <class S>
 bool passes(const Points3<S>& a, const Points3<S>& b) {
   double prev = abcm::writhe(a.template cast<double>().eval());
-  for (int k = 1; k <= 200; ++k) {
+  for (int k = 1; k <= 199; ++k) {  // (no sample at the middle of a symmetric way)
     const Points3<double> y = a.template cast<double>() +
-                              (k / 200.0) * (b.template cast<double>() - a.template cast<double>());
+                              (k / 199.0) * (b.template cast<double>() - a.template cast<double>());
     const double wr = abcm::writhe(y);
     if (std::abs(wr - prev) > 1.0) return true;
     prev = wr;
@@ -93,6 +93,8 @@ TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_pe
   const int n = 40;
   Points3<double> guarded = figure_eight<double>(n, 0.01), free = guarded;
   abcm::NonPenetration<double> guard({abcm::BoundaryComponent{0, n}});
+  // no way out: near |Wr| = 1 the figure-eight would otherwise be let through toward lower |Wr|
+  guard.settings.untangle_writhe = 0;
   const abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.01, 0.01);
@@ -137,6 +139,7 @@ TEST_CASE("non-penetration in the solver sweeps", "[writhe][non_penetration]") {
     p.planarity = 1.0;
     abcm::add_abcm_constraints(solver, store, bc, p);
     abcm::NonPenetration<double> guard({bc});
+    guard.settings.untangle_writhe = 0;  // flattened, its |Wr| nears 1: no way out here
     bool passage = false;
     for (int f = 0; f < 20; ++f) {
       // a vision-like step pushing the upper strand down
