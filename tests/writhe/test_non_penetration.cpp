@@ -126,32 +126,34 @@ TEST_CASE("non-penetration over a random walk with long steps", "[writhe][non_pe
   CHECK_FALSE(guarded_passage);  // ...and stopped every one
 }
 
-TEST_CASE("non-penetration in the solver sweeps", "[writhe][non_penetration]") {
-  // The figure-eight squeezed flat by a full-strength planarity constraint: without the guard
-  // the sweeps press one strand through the other.
+TEST_CASE("non-penetration of a vision step and the solver sweeps", "[writhe][non_penetration]") {
+  // A vision-like step pushes the figure-eight's upper strand down by 12 mm per frame, through
+  // the lower one 20 mm below, then the ABCM constraints are solved (no segment guard, so only
+  // the non-penetration can stop the passage). Four frames: the guard stops the step each
+  // frame a tenth of the remaining gap short (backoff), so the strands come within a few
+  // micrometres, not to exact contact, which rounding could not tell apart (the segment guard
+  // that add_abcm_constraints() adds by default keeps them from getting there).
   auto run = [](bool guarded) {
     abcm::ParticleStore<double> store;
     const auto bc = abcm::add_boundary_component(store, figure_eight<double>(40, 0.01));
     abcm::AbcmSolver<double> solver;
     abcm::AbcmParameters<double> p;
     p.use_writhe = false;
-    p.use_min_distance = p.use_segment_distance = false;
-    p.planarity = 1.0;
+    p.use_segment_distance = false;
     abcm::add_abcm_constraints(solver, store, bc, p);
     abcm::NonPenetration<double> guard({bc});
-    guard.settings.untangle_writhe = 0;  // flattened, its |Wr| nears 1: no way out here
+    guard.settings.untangle_writhe = 0;
+    guard.reset(store.positions());
     bool passage = false;
-    for (int f = 0; f < 20; ++f) {
-      // a vision-like step pushing the upper strand down
+    for (int f = 0; f < 4; ++f) {
+      const Points3<double> before = bc.points(store);
       for (Index k = 0; k < 40; ++k)
-        if (store.positions()(2, k) > 0) store.positions()(2, k) -= 0.004;
-      const double w0 = abcm::writhe(bc.points(store));
+        if (before(2, k) > 0.005) store.positions()(2, k) -= 0.012;
       if (guarded)
         guard.solve(solver, store);
       else
         solver.solve(store);
-      // the frame's steps are small: a jump of the writhe is a passage
-      passage = passage || std::abs(abcm::writhe(bc.points(store)) - w0) > 1.0;
+      passage = passage || passes(before, Points3<double>(bc.points(store)));
     }
     return passage;
   };
