@@ -150,7 +150,9 @@ TEMPLATE_TEST_CASE("segment distance: degenerate pairs stay finite and separate"
   p.col(4) = p.col(2) + Vec3<S>(S(0), S(0), S(0.01));
   t::check_finite_on(c, p);
   // (the distance has a kink there: a continuum of closest points; any one gives a valid step)
-  CHECK(double(c.value(p)) == Approx(0.01 - 0.05).margin(1e-5));
+  const Vec3<double> dir = (p.col(2) - p.col(1)).template cast<double>().normalized();
+  const Vec3<double> off(0, 0, 0.01);
+  CHECK(double(c.value(p)) == Approx((off - off.dot(dir) * dir).norm() - 0.05).margin(1e-5));
   p.col(3) = p.col(1) + S(0.5) * (p.col(2) - p.col(1));
   p.col(4) = p.col(2) + S(0.5) * (p.col(2) - p.col(1));
   t::check_finite_on(c, p);
