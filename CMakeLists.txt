@@ -12,6 +12,7 @@ option(ABCM_BUILD_TESTS "Build the abcm unit and integration tests" ${ABCM_IS_TO
 option(ABCM_BUILD_BENCHMARKS "Build the abcm Google Benchmark micro-benchmarks" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BUILD_EXAMPLES "Build the abcm examples and the abcm command-line tool" ${ABCM_IS_TOP_LEVEL})
 option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. libpcl-dev)" OFF)
+option(ABCM_WITH_OPENCV "abcm::init: GrabCut segmentation through OpenCV when it is found" ON)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
 
 if(ABCM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -53,6 +54,17 @@ target_compile_definitions(abcm_sim INTERFACE
   $<INSTALL_INTERFACE:ABCM_TEMPLATE_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/abcm/templates">)
 target_link_libraries(abcm_perception INTERFACE abcm)
 target_link_libraries(abcm_init INTERFACE abcm)
+# GrabCut (abcm/init/grabcut.hpp) when OpenCV is found; the colour models otherwise.
+set(ABCM_INIT_OPENCV OFF)
+if(ABCM_WITH_OPENCV)
+  find_package(OpenCV QUIET COMPONENTS core imgproc)
+  if(OpenCV_FOUND)
+    set(ABCM_INIT_OPENCV ON)
+    target_link_libraries(abcm_init INTERFACE opencv_core opencv_imgproc)
+    target_compile_definitions(abcm_init INTERFACE ABCM_HAS_OPENCV=1)
+  endif()
+endif()
+message(STATUS "abcm::init: GrabCut through OpenCV: ${ABCM_INIT_OPENCV}")
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
 
 # ---------------------------------------------------------------------------

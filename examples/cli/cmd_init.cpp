@@ -24,20 +24,22 @@ using abcm::Index;
 
 const char* kInitUsage =
     "usage: abcm init --color C.png [--depth D.png --intrinsics fx,fy,cx,cy]\n"
-    "                 [--size child|adult|all] [--out result.json]\n"
+    "                 [--size child|adult|all] [--out result.json] [--debug-image overlay.png]\n"
     "  Classifies the garment and finds its openings (Sec. VI). The depth image must be\n"
-    "  registered to the colour image (16-bit millimetres, 0 = missing).\n";
+    "  registered to the colour image (16-bit millimetres, 0 = missing). --debug-image\n"
+    "  writes the image with the segmented region (green), the polygon (yellow), the best\n"
+    "  template overlaid (cyan), the openings (red, b_0 magenta) and the skeleton (white).\n";
 
 abcm::io::Json point_json(const Eigen::Vector2d& p) {
   return abcm::io::Json::array({p.x(), p.y()});
 }
 
 int run_init(const std::vector<std::string>& args) {
-  std::string color_path, depth_path, out_path, size = "all";
+  std::string color_path, depth_path, out_path, debug_path, size = "all";
   std::vector<double> K;
   abcm::cli::ArgParser parser("abcm init", kInitUsage);
   parser.value("--color", color_path).value("--depth", depth_path).value("--intrinsics", K);
-  parser.value("--size", size).value("--out", out_path);
+  parser.value("--size", size).value("--out", out_path).value("--debug-image", debug_path);
   if (!parser.parse(args)) return 0;
   if (color_path.empty()) throw std::invalid_argument("--color is required");
   if (!depth_path.empty() && K.size() != 4)
@@ -161,6 +163,13 @@ int run_init(const std::vector<std::string>& args) {
                                               {"metric", metric},
                                               {"openings", openings},
                                               {"skeleton", skeleton}});
+  if (!debug_path.empty()) {
+    abcm::io::Image8 overlay = image;
+    overlay.data =
+        abcm::init::draw_debug_overlay(W, H, image.data, mask, polygon, r, prior, to_pixel);
+    abcm::io::write_png(debug_path, overlay);
+    std::printf("wrote %s\n", debug_path.c_str());
+  }
   if (!out_path.empty()) {
     abcm::io::write_json(out_path, result);
     std::printf("wrote %s\n", out_path.c_str());

@@ -6,7 +6,11 @@
 
 #include "abcm.hpp"
 #include "init/contour.hpp"
+#include "init/debug_overlay.hpp"
+#include "init/evaluation.hpp"
+#include "init/grabcut.hpp"
 #include "init/initialiser.hpp"
 #include "init/opening_search.hpp"
+#include "init/pipeline.hpp"
 #include "init/segmentation.hpp"
 #include "init/turning_function.hpp"

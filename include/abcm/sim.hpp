@@ -14,5 +14,6 @@
 #include "sim/renderer.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sensor.hpp"
+#include "sim/table_heights.hpp"
 #include "sim/template_io.hpp"
 #include "sim/truth_io.hpp"

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file cmd_evaluate_init.cpp
+/// @brief `abcm evaluate-init`: the paper's Table I (Sec. VIII-A) and the confusion matrix on
+/// random simulated flat garments (all seven categories, child and adult, black table and
+/// multicoloured table cloth, random position, rotation, shape variation and wrinkles).
+#include <abcm/init.hpp>
+#include <abcm/io.hpp>
+#include <abcm/sim.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "command.hpp"
+
+namespace {
+
+using abcm::Index;
+
+const char* kEvaluateUsage =
+    "usage: abcm evaluate-init [--scenes-per-category N] [--seed S] [--out table.json]\n"
+    "                          [--segmentation auto|colour-models]\n"
+    "  Runs the initialisation (Sec. VI) on N random simulated flat scenes per category\n"
+    "  (default 10; sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
+    "  S + 1000 * category + scene (default S = 5000), and prints Table I (opening position,\n"
+    "  length and orientation errors against the true segments, image pixels and millimetres\n"
+    "  on the table, per background) and the confusion matrix.\n";
+
+/// Table I errors of one background condition.
+struct Condition {
+  abcm::init::RunningStats pos_px, pos_mm, len_px, len_mm, ori_img, ori_world, iou;
+  int scenes = 0, correct = 0;
+};
+
+struct Worst {
+  double pos_mm = 0;
+  std::string what;
+};
+
+abcm::io::Json stats_json(const Condition& c) {
+  auto o = abcm::io::Json::object();
+  auto put = [&](const char* name, const abcm::init::RunningStats& s) {
+    o.set(std::string(name) + "_mean", s.mean());
+    o.set(std::string(name) + "_sd", s.sd());
+  };
+  put("position_px", c.pos_px);
+  put("position_mm", c.pos_mm);
+  put("length_px", c.len_px);
+  put("length_mm", c.len_mm);
+  put("orientation_deg_image", c.ori_img);
+  put("orientation_deg", c.ori_world);
+  put("mask_iou", c.iou);
+  o.set("orientation_deg_mean", c.ori_world.mean());
+  o.set("scenes", c.scenes);
+  o.set("classified_correctly", c.correct);
+  o.set("segments", double(c.pos_px.count));
+  return o;
+}
+
+int run_evaluate_init(const std::vector<std::string>& args) {
+  int per_category = 10;
+  std::uint64_t seed = 5000;
+  std::string out_path, method = "auto";
+  abcm::cli::ArgParser parser("abcm evaluate-init", kEvaluateUsage);
+  parser.value("--scenes-per-category", per_category).value("--seed", seed);
+  parser.value("--out", out_path).value("--segmentation", method);
+  if (!parser.parse(args)) return 0;
+  if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
+  abcm::init::PipelineSettings settings;
+  if (method == "colour-models")
+    settings.method = abcm::init::SegmentationMethod::ColourModels;
+  else if (method != "auto")
+    throw std::invalid_argument("--segmentation must be auto or colour-models");
+
+  const auto& categories = abcm::sim::garment_categories();
+  const std::vector<std::string> sizes{"child", "adult"};
+  std::vector<abcm::init::GarmentPrior> priors;
+  for (const auto& c : categories)
+    for (const auto& s : sizes)
+      priors.push_back(
+          abcm::init::prior_from_template(abcm::sim::load_shipped_template<double>(c, s)));
+  const std::size_t C = categories.size();
+  std::vector<std::vector<int>> confusion(C, std::vector<int>(C, 0));
+  Condition cond[2];
+  const char* cond_name[2] = {"black", "multicolor"};
+  std::vector<Worst> worst;
+  std::string segmentation_ran;
+  const double deg = 180.0 / EIGEN_PI;
+
+  for (std::size_t ci = 0; ci < C; ++ci)
+    for (int i = 0; i < per_category; ++i) {
+      const std::uint64_t s = seed + 1000 * ci + std::uint64_t(i);
+      const int b = i % 2;
+      abcm::sim::ScenarioOptions<double> so;
+      so.size = sizes[std::size_t((i / 2) % 2)];
+      so.background = b ? abcm::sim::Background::Multicolor : abcm::sim::Background::Black;
+      abcm::sim::Scenario<double> scene(categories[ci], "flat", s, so);
+      const auto frame = scene.render();
+      const auto& cam = scene.camera();
+      const int W = int(frame.color.width), H = int(frame.color.height);
+      const auto view = abcm::init::table_view_from(cam);
+      const auto heights = abcm::sim::heights_above_table(frame, cam);
+      const auto r =
+          abcm::init::initialise_rgbd(W, H, heights, frame.color.data, view, priors, settings);
+      segmentation_ran = r.segmentation;
+      abcm::init::Mask truth_mask;
+      truth_mask.width = W;
+      truth_mask.height = H;
+      truth_mask.data.resize(frame.label.data.size());
+      for (std::size_t p = 0; p < truth_mask.data.size(); ++p)
+        truth_mask.data[p] = frame.label.data[p] == abcm::sim::kLabelGarment ? 1 : 0;
+      Condition& c = cond[b];
+      c.iou.add(abcm::init::mask_iou(r.mask, truth_mask));
+      ++c.scenes;
+      const std::size_t pred = std::size_t(
+          std::find(categories.begin(), categories.end(), r.result.category) - categories.begin());
+      if (pred < C) ++confusion[ci][pred];
+      const std::string label =
+          categories[ci] + "/" + so.size + "/" + cond_name[b] + " seed " + std::to_string(s);
+      if (pred != ci) {
+        std::printf("  misclassified: %s as %s\n", label.c_str(), r.result.category.c_str());
+        continue;
+      }
+      ++c.correct;
+      for (std::size_t o = 0; o < r.result.openings.size(); ++o) {
+        const auto& truth = frame.truth.openings[o];
+        const Eigen::Vector2d ta = truth.image_segment[0], tb = truth.image_segment[1];
+        const Eigen::Vector2d a = r.result.openings[o].a, b2 = r.result.openings[o].b;
+        const auto px = abcm::init::segment_error(view.to_pixel(a), view.to_pixel(b2), ta, tb);
+        Eigen::Vector2d qa, qb;
+        if (!view.to_table(ta, qa) || !view.to_table(tb, qb)) continue;
+        const auto mm = abcm::init::segment_error(a, b2, qa, qb);
+        c.pos_px.add(px.position);
+        c.len_px.add(px.length);
+        c.ori_img.add(px.orientation * deg);
+        c.pos_mm.add(1000 * mm.position);
+        c.len_mm.add(1000 * mm.length);
+        c.ori_world.add(mm.orientation * deg);
+        worst.push_back({1000 * mm.position, label + " " + truth.name});
+      }
+    }
+
+  std::printf("segmentation: %s\n", segmentation_ran.c_str());
+  std::printf("\nTable I: initialisation errors against the true opening segments\n");
+  std::printf("%-34s %9s %9s   %9s %9s\n", "", "black", "", "multicol", "");
+  std::printf("%-34s %9s %9s   %9s %9s\n", "", "mean", "SD", "mean", "SD");
+  auto row = [&](const char* name, abcm::init::RunningStats Condition::*m) {
+    std::printf("%-34s %9.2f %9.2f   %9.2f %9.2f\n", name, (cond[0].*m).mean(), (cond[0].*m).sd(),
+                (cond[1].*m).mean(), (cond[1].*m).sd());
+  };
+  row("position error, pixels (image)", &Condition::pos_px);
+  row("position error, mm (table)", &Condition::pos_mm);
+  row("length error, pixels (image)", &Condition::len_px);
+  row("length error, mm (table)", &Condition::len_mm);
+  row("orientation error, deg (image)", &Condition::ori_img);
+  row("orientation error, deg (table)", &Condition::ori_world);
+  row("mask IoU against the true mask", &Condition::iou);
+  int total = 0, correct = 0;
+  for (const auto& c : cond) {
+    total += c.scenes;
+    correct += c.correct;
+  }
+  const double accuracy = double(correct) / double(total);
+  std::printf("\nconfusion matrix (rows: true category, columns: classified as)\n%-11s", "");
+  for (const auto& c : categories)
+    std::printf(" %10.10s", c.c_str());
+  std::printf("\n");
+  for (std::size_t i = 0; i < C; ++i) {
+    std::printf("%-11s", categories[i].c_str());
+    for (std::size_t j = 0; j < C; ++j)
+      std::printf(" %10d", confusion[i][j]);
+    std::printf("\n");
+  }
+  std::printf("classification accuracy: %d / %d = %.1f %%\n", correct, total, 100 * accuracy);
+  std::sort(worst.begin(), worst.end(),
+            [](const Worst& x, const Worst& y) { return x.pos_mm > y.pos_mm; });
+  std::printf("worst opening positions:\n");
+  for (std::size_t k = 0; k < std::min<std::size_t>(5, worst.size()); ++k)
+    std::printf("  %6.1f mm  %s\n", worst[k].pos_mm, worst[k].what.c_str());
+
+  if (!out_path.empty()) {
+    auto cm = abcm::io::Json::array();
+    for (const auto& r : confusion) {
+      auto row_json = abcm::io::Json::array();
+      for (int v : r)
+        row_json.push_back(v);
+      cm.push_back(row_json);
+    }
+    auto cats = abcm::io::Json::array();
+    for (const auto& c : categories)
+      cats.push_back(c);
+    const auto table = abcm::io::Json::object({{"classification_accuracy", accuracy},
+                                               {"scenes", total},
+                                               {"seed", double(seed)},
+                                               {"segmentation", segmentation_ran},
+                                               {"categories", cats},
+                                               {"confusion", cm},
+                                               {"black", stats_json(cond[0])},
+                                               {"multicolor", stats_json(cond[1])}});
+    abcm::io::write_json(out_path, table);
+    std::printf("wrote %s\n", out_path.c_str());
+  }
+  return 0;
+}
+
+const abcm::cli::Registration reg("evaluate-init",
+                                  "Table I and the confusion matrix on random simulated scenes",
+                                  run_evaluate_init);
+
+}  // namespace
