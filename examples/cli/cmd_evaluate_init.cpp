@@ -21,17 +21,21 @@ using abcm::Index;
 
 const char* kEvaluateUsage =
     "usage: abcm evaluate-init [--scenes-per-category N] [--seed S] [--out table.json]\n"
-    "                          [--segmentation auto|colour-models]\n"
+    "                          [--segmentation auto|colour-models] [--adult-view F]\n"
+    "                          [--tolerance M] [--linearity X] [--candidate-ratio R]\n"
     "  Runs the initialisation (Sec. VI) on N random simulated flat scenes per category\n"
     "  (default 10; sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
     "  S + 1000 * category + scene (default S = 5000), and prints Table I (opening position,\n"
     "  length and orientation errors against the true segments, image pixels and millimetres\n"
-    "  on the table, per background) and the confusion matrix.\n";
+    "  on the table, per background) and the confusion matrix. Child garments are seen by the\n"
+    "  default simulated Kinect (0.9 m above the table), adult ones from F times as far\n"
+    "  (default 1.25) so that they fit in the image. --tolerance: Douglas-Peucker tolerance on\n"
+    "  the table (m, default 0.006); --linearity, --candidate-ratio: OpeningSearchSettings.\n";
 
 /// Table I errors of one background condition.
 struct Condition {
   abcm::init::RunningStats pos_px, pos_mm, len_px, len_mm, ori_img, ori_world, iou;
-  int scenes = 0, correct = 0;
+  int scenes = 0, correct = 0, cut = 0;
 };
 
 struct Worst {
@@ -55,6 +59,7 @@ abcm::io::Json stats_json(const Condition& c) {
   o.set("orientation_deg_mean", c.ori_world.mean());
   o.set("scenes", c.scenes);
   o.set("classified_correctly", c.correct);
+  o.set("scenes_touching_image_border", c.cut);
   o.set("segments", double(c.pos_px.count));
   return o;
 }
@@ -63,12 +68,16 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   int per_category = 10;
   std::uint64_t seed = 5000;
   std::string out_path, method = "auto";
+  double adult_eye = 1.25;
+  abcm::init::PipelineSettings settings;
   abcm::cli::ArgParser parser("abcm evaluate-init", kEvaluateUsage);
   parser.value("--scenes-per-category", per_category).value("--seed", seed);
-  parser.value("--out", out_path).value("--segmentation", method);
+  parser.value("--out", out_path).value("--segmentation", method).value("--adult-view", adult_eye);
+  parser.value("--tolerance", settings.tolerance_table)
+      .value("--linearity", settings.search.linearity)
+      .value("--candidate-ratio", settings.search.candidate_ratio);
   if (!parser.parse(args)) return 0;
   if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
-  abcm::init::PipelineSettings settings;
   if (method == "colour-models")
     settings.method = abcm::init::SegmentationMethod::ColourModels;
   else if (method != "auto")
@@ -96,14 +105,26 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       abcm::sim::ScenarioOptions<double> so;
       so.size = sizes[std::size_t((i / 2) % 2)];
       so.background = b ? abcm::sim::Background::Multicolor : abcm::sim::Background::Black;
+      if (so.size == "adult")  // the same view from higher up, so an adult garment fits
+        so.camera = abcm::sim::Camera<double>::look_at(
+            adult_eye * Eigen::Vector3d(0, -0.33, 0.9), Eigen::Vector3d::Zero(),
+            Eigen::Vector3d(0, 1, 0), abcm::sim::Intrinsics<double>::kinect_v1());
       abcm::sim::Scenario<double> scene(categories[ci], "flat", s, so);
       const auto frame = scene.render();
       const auto& cam = scene.camera();
       const int W = int(frame.color.width), H = int(frame.color.height);
       const auto view = abcm::init::table_view_from(cam);
       const auto heights = abcm::sim::heights_above_table(frame, cam);
-      const auto r =
-          abcm::init::initialise_rgbd(W, H, heights, frame.color.data, view, priors, settings);
+      const std::string label =
+          categories[ci] + "/" + so.size + "/" + cond_name[b] + " seed " + std::to_string(s);
+      abcm::init::PipelineResult r;
+      try {
+        r = abcm::init::initialise_rgbd(W, H, heights, frame.color.data, view, priors, settings);
+      } catch (const std::exception& e) {  // counted as a misclassification
+        std::printf("  failed: %s: %s\n", label.c_str(), e.what());
+        ++cond[b].scenes;
+        continue;
+      }
       segmentation_ran = r.segmentation;
       abcm::init::Mask truth_mask;
       truth_mask.width = W;
@@ -111,14 +132,17 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       truth_mask.data.resize(frame.label.data.size());
       for (std::size_t p = 0; p < truth_mask.data.size(); ++p)
         truth_mask.data[p] = frame.label.data[p] == abcm::sim::kLabelGarment ? 1 : 0;
+      bool cut = false;  // the garment touches the image border
+      for (int v = 0; v < H; ++v)
+        for (int u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : W - 1)
+          cut = cut || truth_mask.data[std::size_t(v) * std::size_t(W) + std::size_t(u)];
       Condition& c = cond[b];
+      c.cut += cut ? 1 : 0;
       c.iou.add(abcm::init::mask_iou(r.mask, truth_mask));
       ++c.scenes;
       const std::size_t pred = std::size_t(
           std::find(categories.begin(), categories.end(), r.result.category) - categories.begin());
       if (pred < C) ++confusion[ci][pred];
-      const std::string label =
-          categories[ci] + "/" + so.size + "/" + cond_name[b] + " seed " + std::to_string(s);
       if (pred != ci) {
         std::printf("  misclassified: %s as %s\n", label.c_str(), r.result.category.c_str());
         continue;
@@ -157,6 +181,8 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   row("orientation error, deg (image)", &Condition::ori_img);
   row("orientation error, deg (table)", &Condition::ori_world);
   row("mask IoU against the true mask", &Condition::iou);
+  std::printf("scenes with the garment touching the image border: %d black, %d multicolor\n",
+              cond[0].cut, cond[1].cut);
   int total = 0, correct = 0;
   for (const auto& c : cond) {
     total += c.scenes;

@@ -84,13 +84,39 @@ inline InitialisationResult initialise_polygon(const Eigen::Matrix2Xd& polygon,
       r.match = m;
     }
   }
+  r.overlay = overlay_template(priors[std::size_t(r.prior)].outline, P, r.match);
+  if (settings.refine) {
+    // the close candidates by turning distance are told apart by how well each outline fits
+    // after the overlay refinement (mean closest-point distance)
+    double best_fit = std::numeric_limits<double>::infinity();
+    const Index first = r.prior;
+    const TurningFunctionMatch<double> first_match = r.match;
+    for (std::size_t k = 0; k < priors.size(); ++k) {
+      if (!(r.scores[k] <= settings.candidate_ratio * r.scores[std::size_t(first)])) continue;
+      const auto m =
+          Index(k) == first ? first_match : turning_function_distance(priors[k].outline, P);
+      double fit = 0;
+      const Overlay o =
+          refine_overlay(priors[k].outline, P, overlay_template(priors[k].outline, P, m),
+                         settings.refinement, &fit);
+      if (fit < best_fit) {
+        best_fit = fit;
+        r.prior = Index(k);
+        r.match = m;
+        r.overlay = o;
+      }
+    }
+  }
   const GarmentPrior& g = priors[std::size_t(r.prior)];
   r.category = g.category;
-  r.overlay = overlay_template(g.outline, P, r.match);
+  const Index ref_a = r.match.reference_a;
+  Index ref_b = r.match.reference_b;
+  if (settings.refine) ref_b = detail::nearest_column(P, r.overlay.apply(g.outline.col(ref_a)));
   r.center = r.overlay.apply(g.center);
   for (std::size_t k = 0; k < g.openings.size(); ++k) {
     const auto& o = g.openings[k];
-    r.openings.push_back(find_opening(g.outline, o.from, o.to, P, r.match, settings));
+    r.openings.push_back(
+        find_opening(g.outline, o.from, o.to, P, r.overlay, ref_a, ref_b, settings));
     const Eigen::Vector2d mid = 0.5 * (r.openings.back().a + r.openings.back().b);
     r.branches.push_back(k < g.branches.size()
                              ? deform_branch(g.branches[k], g.center, r.overlay, mid)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -64,6 +65,106 @@ inline Overlay overlay_template(const Eigen::Matrix2Xd& template_outline,
   return o;
 }
 
+namespace detail {
+/// `count` points evenly spaced by arc length along the closed polygon P.
+inline Eigen::Matrix2Xd sample_closed_2d(const Eigen::Matrix2Xd& P, Index count) {
+  const double L = perimeter_2d(P);
+  Eigen::Matrix2Xd out(2, count);
+  Index e = 0;
+  double start = 0;  // arc position of vertex e
+  for (Index k = 0; k < count; ++k) {
+    const double s = L * double(k) / double(count);
+    double len = (P.col((e + 1) % P.cols()) - P.col(e)).norm();
+    while (start + len < s && e + 1 < P.cols()) {
+      start += len;
+      ++e;
+      len = (P.col((e + 1) % P.cols()) - P.col(e)).norm();
+    }
+    const double f = len > 0 ? std::min(1.0, (s - start) / len) : 0.0;
+    out.col(k) = P.col(e) + f * (P.col((e + 1) % P.cols()) - P.col(e));
+  }
+  return out;
+}
+/// Index of the column of Q nearest to p.
+inline Index nearest_column(const Eigen::Matrix2Xd& Q, const Eigen::Vector2d& p) {
+  Index best = 0;
+  (Q.colwise() - p).colwise().squaredNorm().minCoeff(&best);
+  return best;
+}
+}  // namespace detail
+
+/// @brief Settings of refine_overlay().
+struct OverlayRefinement {
+  int iterations = 25;      ///< similarity-ICP iterations per start
+  Index samples = 160;      ///< outline samples of template and polygon
+  int start_rotations = 4;  ///< starts: the match's rotation plus k 2 pi / this (k = 0..)
+};
+
+/// @brief Refines the overlay of Sec. VI by a symmetric closest-point fit (similarity ICP,
+/// closed-form 2D Umeyama) of the template outline to the extracted polygon, started from `initial`
+/// and from its rotations by multiples of 2 pi / `start_rotations` (the turning function can
+/// confuse nearly symmetric outlines, e.g. the two ends of a leg warmer). Returns the start with
+/// the smallest mean closest-point distance; `residual` (if given) receives it, relative to the
+/// polygon's perimeter.
+inline Overlay refine_overlay(const Eigen::Matrix2Xd& template_outline,
+                              const Eigen::Matrix2Xd& polygon, const Overlay& initial,
+                              const OverlayRefinement& s = {}, double* residual = nullptr) {
+  const Index N = std::max<Index>(8, s.samples);
+  const Eigen::Matrix2Xd T = detail::sample_closed_2d(template_outline, N);
+  const Eigen::Matrix2Xd V = detail::sample_closed_2d(polygon, N);
+  const Eigen::Vector2d ct = centroid_2d(template_outline), cv = centroid_2d(polygon);
+  Overlay best = initial;
+  double best_res = std::numeric_limits<double>::infinity();
+  Eigen::Matrix2Xd src(2, 2 * N), dst(2, 2 * N);
+  for (int k = 0; k < std::max(1, s.start_rotations); ++k) {
+    Overlay o = initial;
+    o.rotation += 2 * EIGEN_PI * double(k) / double(std::max(1, s.start_rotations));
+    o.translation = Eigen::Vector2d::Zero();
+    o.translation = cv - o.apply(ct);
+    double res = 0;
+    for (int it = 0; it <= s.iterations; ++it) {
+      Eigen::Matrix2Xd X(2, N);
+      for (Index i = 0; i < N; ++i)
+        X.col(i) = o.apply(T.col(i));
+      res = 0;
+      for (Index i = 0; i < N; ++i) {  // template -> polygon
+        const Index j = detail::nearest_column(V, X.col(i));
+        src.col(i) = T.col(i);
+        dst.col(i) = V.col(j);
+        res += (X.col(i) - V.col(j)).norm();
+      }
+      for (Index j = 0; j < N; ++j) {  // polygon -> template
+        const Index i = detail::nearest_column(X, V.col(j));
+        src.col(N + j) = T.col(i);
+        dst.col(N + j) = V.col(j);
+        res += (X.col(i) - V.col(j)).norm();
+      }
+      res /= double(2 * N);
+      if (it == s.iterations) break;
+      // least-squares similarity src -> dst in closed form (2D Umeyama)
+      const Eigen::Vector2d ms = src.rowwise().mean(), md = dst.rowwise().mean();
+      double dot = 0, cross = 0, norm = 0;
+      for (Index i = 0; i < 2 * N; ++i) {
+        const Eigen::Vector2d x = src.col(i) - ms, y = dst.col(i) - md;
+        dot += x.dot(y);
+        cross += x.x() * y.y() - x.y() * y.x();
+        norm += x.squaredNorm();
+      }
+      if (!(norm > 0)) break;
+      o.rotation = std::atan2(cross, dot);
+      o.scale = std::hypot(dot, cross) / norm;
+      o.translation = Eigen::Vector2d::Zero();
+      o.translation = md - o.apply(ms);
+    }
+    if (res < best_res) {
+      best_res = res;
+      best = o;
+    }
+  }
+  if (residual) *residual = best_res / perimeter_2d(polygon);
+  return best;
+}
+
 /// @brief Weights and thresholds of the opening search (Eq. 25). Lengths are relative
 /// to the extracted polygon's perimeter, angles in radians.
 struct OpeningSearchSettings {
@@ -73,7 +174,14 @@ struct OpeningSearchSettings {
   double alpha_length = 1.0;  ///< \f$ \alpha_4 \f$: length difference
   /// A candidate \f$ \overline{v_i v_j} \f$ is "approximately linear" when no intermediate
   /// vertex is farther than this fraction of the perimeter from the chord.
-  double linearity = 0.01;
+  double linearity = 0.045;
+  /// Refine the turning-function overlay by refine_overlay() before the search (the
+  /// reference v_r is then the polygon vertex nearest to the overlaid t_r).
+  bool refine = true;
+  OverlayRefinement refinement;  ///< its settings
+  /// With `refine`: priors whose turning distance is within this factor of the best one are
+  /// candidates, and the one whose refined overlay fits the polygon best wins.
+  double candidate_ratio = 1.3;
 };
 
 /// @brief The opening segment found on the extracted polygon.
@@ -106,20 +214,21 @@ inline double wrap_half(double x) {
 /// corresponds to the template opening \f$ \overline{t_a t_b} \f$ (`from`, `to` in the
 /// counter-clockwise `template_outline`) by minimising Eq. (25),
 /// \f$ F = \alpha_1 F_{arc} + \alpha_2 F_{dist} + \alpha_3 F_{orient} + \alpha_4 F_{length} \f$,
-/// over all approximately linear segments. `match` is turning_function_distance(template, polygon).
+/// over all approximately linear segments. `ov` lays the template on the polygon; template vertex
+/// `reference_a` corresponds to polygon vertex `reference_b` (t_r, v_r of Sec. VI).
 /// @throws std::invalid_argument for bad indices or polygons with fewer than 3 vertices.
 inline FoundOpening find_opening(const Eigen::Matrix2Xd& template_outline, Index from, Index to,
-                                 const Eigen::Matrix2Xd& polygon,
-                                 const TurningFunctionMatch<double>& match,
+                                 const Eigen::Matrix2Xd& polygon, const Overlay& ov,
+                                 Index reference_a, Index reference_b,
                                  const OpeningSearchSettings& settings = {}) {
   const Index n = template_outline.cols(), m = polygon.cols();
-  if (n < 3 || m < 3 || from < 0 || to < 0 || from >= n || to >= n || from == to)
+  if (n < 3 || m < 3 || from < 0 || to < 0 || from >= n || to >= n || from == to ||
+      reference_a < 0 || reference_a >= n || reference_b < 0 || reference_b >= m)
     throw std::invalid_argument("abcm::init::find_opening: bad polygons or opening indices");
-  const Overlay ov = overlay_template(template_outline, polygon, match);
   const double L = perimeter_2d(polygon);
   const auto st = detail::arc_positions(template_outline);
   const auto sv = detail::arc_positions(polygon);
-  const double sr_t = st[std::size_t(match.reference_a)], sr_v = sv[std::size_t(match.reference_b)];
+  const double sr_t = st[std::size_t(reference_a)], sr_v = sv[std::size_t(reference_b)];
   const Eigen::Vector2d ta = ov.apply(template_outline.col(from)),
                         tb = ov.apply(template_outline.col(to));
   const Eigen::Vector2d tc = 0.5 * (ta + tb), tdir = tb - ta;
@@ -155,6 +264,19 @@ inline FoundOpening find_opening(const Eigen::Matrix2Xd& template_outline, Index
       }
     }
   return best;
+}
+
+/// @brief find_opening() with the overlay and reference points of the turning-function match
+/// (`match` = turning_function_distance(template, polygon)), as Sec. VI describes.
+inline FoundOpening find_opening(const Eigen::Matrix2Xd& template_outline, Index from, Index to,
+                                 const Eigen::Matrix2Xd& polygon,
+                                 const TurningFunctionMatch<double>& match,
+                                 const OpeningSearchSettings& settings = {}) {
+  if (template_outline.cols() < 3 || polygon.cols() < 3)
+    throw std::invalid_argument("abcm::init::find_opening: bad polygons or opening indices");
+  return find_opening(template_outline, from, to, polygon,
+                      overlay_template(template_outline, polygon, match), match.reference_a,
+                      match.reference_b, settings);
 }
 
 /// @brief Skeleton deformation (Sec. VI, step 4): the central point stays where the overlay

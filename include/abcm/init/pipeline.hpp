@@ -63,8 +63,8 @@ struct PipelineSettings {
   SegmentationSettings segmentation;                     ///< colour models, height evidence
   GrabCutSettings grabcut;                               ///< GrabCut refinement
   OpeningSearchSettings search;                          ///< Eq. (25)
-  double tolerance_table = 0.01;  ///< Douglas-Peucker tolerance on the table (m)
-  double tolerance_image = 6.0;   ///< Douglas-Peucker tolerance in pixels (colour only)
+  double tolerance_table = 0.006;  ///< Douglas-Peucker tolerance on the table (m)
+  double tolerance_image = 6.0;    ///< Douglas-Peucker tolerance in pixels (colour only)
 };
 
 /// @brief Everything the pipeline produced for one image.

@@ -30,6 +30,9 @@ struct SegmentationSettings {
   bool use_colour = true;           ///< refine with the colour models
   int border = 8;  ///< colour only: the image border (pixels) that samples the background
   int colour_iterations = 4;  ///< colour only: refinements of the two colour models
+  /// RGB-D: evidence against the garment (in units of the height term) where the depth is
+  /// unknown, e.g. beyond the table's edge
+  double unknown_height_penalty = 4.0;
 };
 
 namespace detail {
@@ -99,7 +102,8 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& hei
     for (std::size_t p = 0; p < n; ++p) {
       const double llr = fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p]);
       const double h = heights[p];
-      const double hterm = std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : 0.0;
+      const double hterm =
+          std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : -s.unknown_height_penalty;
       m.data[p] = s.colour_weight * llr + hterm > 0 ? 1 : 0;
     }
   }
