@@ -74,7 +74,7 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   parser.value("--scenes-per-category", per_category).value("--seed", seed);
   parser.value("--out", out_path).value("--segmentation", method).value("--adult-view", adult_eye);
   parser.value("--tolerance", settings.tolerance_table)
-      .value("--linearity", settings.search.linearity)
+      .value("--linearity", settings.linearity_table)
       .value("--candidate-ratio", settings.search.candidate_ratio);
   if (!parser.parse(args)) return 0;
   if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
@@ -153,7 +153,7 @@ int run_evaluate_init(const std::vector<std::string>& args) {
         const Eigen::Vector2d ta = truth.image_segment[0], tb = truth.image_segment[1];
         const Eigen::Vector2d a = r.result.openings[o].a, b2 = r.result.openings[o].b;
         const auto px = abcm::init::segment_error(view.to_pixel(a), view.to_pixel(b2), ta, tb);
-        Eigen::Vector2d qa, qb;
+        Eigen::Vector2d qa = Eigen::Vector2d::Zero(), qb = qa;
         if (!view.to_table(ta, qa) || !view.to_table(tb, qb)) continue;
         const auto mm = abcm::init::segment_error(a, b2, qa, qb);
         c.pos_px.add(px.position);

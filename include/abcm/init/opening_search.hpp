@@ -174,10 +174,10 @@ struct OpeningSearchSettings {
   double alpha_length = 1.0;  ///< \f$ \alpha_4 \f$: length difference
   /// A candidate \f$ \overline{v_i v_j} \f$ is "approximately linear" when no intermediate
   /// vertex is farther than this fraction of the perimeter from the chord.
-  double linearity = 0.045;
+  double linearity = 0.01;
   /// Refine the turning-function overlay by refine_overlay() before the search (the
   /// reference v_r is then the polygon vertex nearest to the overlaid t_r).
-  bool refine = true;
+  bool refine = false;
   OverlayRefinement refinement;  ///< its settings
   /// With `refine`: priors whose turning distance is within this factor of the best one are
   /// candidates, and the one whose refined overlay fits the polygon best wins.

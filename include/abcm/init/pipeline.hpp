@@ -30,7 +30,7 @@ struct TableView {
   }
   /// Pixel to table plane (image_to_table()); false when the ray misses the table.
   bool to_table(const Eigen::Vector2d& px, Eigen::Vector2d& q) const {
-    Eigen::Vector3d p;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
     if (!image_to_table(px.x(), px.y(), fx, fy, cx, cy, R, t, p)) return false;
     q = p.head<2>();
     return true;
@@ -65,6 +65,13 @@ struct PipelineSettings {
   OpeningSearchSettings search;                          ///< Eq. (25)
   double tolerance_table = 0.006;  ///< Douglas-Peucker tolerance on the table (m)
   double tolerance_image = 6.0;    ///< Douglas-Peucker tolerance in pixels (colour only)
+  /// RGB-D: OpeningSearchSettings::linearity on the perspective-corrected polygon (tuned on
+  /// simulated scenes, `abcm evaluate-init --linearity`); colour only keeps `search`'s.
+  double linearity_table = 0.045;
+  /// RGB-D: OpeningSearchSettings::refine (the overlay refinement and fit-based choice among
+  /// close priors). Colour only keeps `search`'s (off: on the real CloPeMa image it moves the
+  /// openings by hundreds of pixels, see docs/initialisation.md).
+  bool refine_table = true;
 };
 
 /// @brief Everything the pipeline produced for one image.
@@ -114,12 +121,15 @@ inline PipelineResult initialise_rgbd(int width, int height, const std::vector<f
   if (boundary.cols() < 10) throw std::runtime_error("abcm::init: no garment found in the image");
   Eigen::Matrix2Xd outline(2, boundary.cols());
   for (Index i = 0; i < boundary.cols(); ++i) {
-    Eigen::Vector2d q;
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();
     if (!view.to_table(boundary.col(i), q))
       throw std::runtime_error("abcm::init: an outline pixel's view ray misses the table plane");
     outline.col(i) = q;
   }
-  detail::finish_pipeline(out, outline, s.tolerance_table, priors, s.search);
+  OpeningSearchSettings search = s.search;
+  search.linearity = s.linearity_table;
+  search.refine = s.refine_table;
+  detail::finish_pipeline(out, outline, s.tolerance_table, priors, search);
   return out;
 }
 
