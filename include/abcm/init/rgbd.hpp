@@ -61,6 +61,7 @@ struct RgbdInitialisation {
   InitialisationResult result;  ///< category, scores, openings and skeleton (polygon frame)
   bool metric = false;          ///< true with depth: `geometry` and the pose are defined
   Mask mask;                    ///< the foreground mask used
+  Eigen::Matrix2Xd polygon;     ///< the garment's outline polygon (polygon frame, Sec. VI)
   /// Table frame from camera frame: x_table = R x_camera + t. Give both to the tracker as
   /// its camera pose (TrackerSettings::camera_rotation = R, camera_translation = t).
   Eigen::Matrix<Scalar, 3, 3> table_from_camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
@@ -201,8 +202,8 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
     }
   }
   const double tolerance = metric ? settings.tolerance_metric : settings.tolerance_pixels;
-  out.result =
-      initialise_polygon(approximate_polygon(outline, tolerance), priors, settings.openings);
+  out.polygon = approximate_polygon(outline, tolerance);
+  out.result = initialise_polygon(out.polygon, priors, settings.openings);
   out.table_from_camera_rotation = R.cast<Scalar>();
   out.table_from_camera_translation = t.cast<Scalar>();
   if (metric)
