@@ -1,230 +1,266 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file cmd_dress.cpp
-/// @brief `abcm dress`: the end-to-end dressing scenario of Sec. VIII-C on the built-in
-/// simulation. A hand lifts the waist of a pair of pants (`dress` scenario) while the
-/// tracker follows every opening; the robot layer finds the grasp point, watches the
-/// relative opening size S of the waist (Eq. 26), and once S > 0.5 slides a rod held by
-/// a PA-10 arm along the dressing path from the waist to the left leg. In the first
-/// attempt the grasp slips (Fig. 8): the monitor detects the drop of S, the task grasps
-/// again, and the second attempt completes.
+/// @brief `abcm dress`: closed-loop dressing trials (Sec. VIII-C) in the simulation, judged
+/// by the ground truth. Two PA-10 arms act on the simulated garment (dress_trial.hpp): the
+/// left gripper grasps where the grasp heuristic chose on the perceived model and lifts, the
+/// monitor watches S of the entry opening (Eq. 26), the right arm slides a rod (a capsule in
+/// the cloth solver) along the perceived dressing path; a slip sends the robot back to grasp.
+/// Success: the rod tip's path links the true entry loop and then the true target loop, and
+/// the garment was not dragged.
 #include <abcm/io/svg.hpp>
-#include <abcm/robot.hpp>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
 #include "command.hpp"
-#include "track_session.hpp"
+#include "dress_trial.hpp"
 
 namespace {
 
-using abcm::Index;
-using Iso = abcm::robot::SerialChain<double>::Isometry;
-
 struct DressOptions {
   std::uint64_t seed = 3;
-  int frames = 200;  // per attempt
-  bool slip = true;  // the first grasp slips
+  int trials = 1;
+  std::string garment = "pants";
+  std::string size = "";  // "" = child for one trial, random for several
+  std::string perception = "tracked";
+  int slip = -1;  // -1: the first trial slips (one trial) / every other (trials)
   std::string out_dir = ".";
-  double rod_speed = 0.30;  // m/s along the path
+  double rod_radius = 0.025;
+  double max_time = 25.0;
+  bool verbose = false;
+  bool render_robot = false;
 };
-
-/// Per-attempt record for the summary and the S plot (Fig. 8).
-struct AttemptRecord {
-  std::vector<double> time, s_model, s_true;
-  int grasp_frame = -1, open_frame = -1, failure_frame = -1, done_frame = -1;
-  double grasp_distance_mm = -1;  // heuristic grasp point vs. the simulated hand's grasp
-  int waypoints = 0, reached = 0;
-  double max_tip_error_mm = 0;
-};
-
-/// Points of an organized camera-frame cloud in the table frame (NaN columns kept).
-abcm::Points3<double> cloud_in_table(const abcm::io::PointCloud<double>& cloud,
-                                     const abcm::sim::Camera<double>& cam) {
-  return (cam.rotation * cloud.xyz).colwise() + cam.translation;
-}
-
-AttemptRecord run_attempt(const DressOptions& opt, bool slip,
-                          abcm::robot::DressingTask<double>& task,
-                          const abcm::robot::DualArm<double>& arms, int attempt) {
-  AttemptRecord rec;
-  abcm::sim::ScenarioOptions<double> so;
-  so.show_hand = false;  // as in `abcm track`: the hand would hide the lifted waist
-  so.slip = slip;
-  abcm::sim::Scenario<double> scenario("pants", "dress", opt.seed, so);
-  auto frame = scenario.render();
-  auto garment =
-      abcm::cli::garment_from_truth(frame.truth, abcm::cli::garment_parameters("constrained"), 32);
-  abcm::perception::Tracker<double> tracker(abcm::cli::tracker_settings(scenario.camera()));
-  const Index entry = garment.entry_index();
-  const Index target = garment.find_opening("left_leg") >= 0 ? garment.find_opening("left_leg")
-                                                             : garment.target_indices().front();
-
-  // Step 1a of Fig. 7: the grasp heuristic on the first (flat) frame.
-  const auto points = cloud_in_table(frame.cloud, scenario.camera());
-  const Eigen::Vector3d inward = garment.center() - garment.opening_center(entry);
-  const auto grasp = abcm::robot::find_grasp(points, garment.opening_points(entry), inward,
-                                             Eigen::Vector3d::UnitZ().eval(), 0.0);
-  if (grasp)
-    std::printf("attempt %d: grasp point (%.3f, %.3f, %.3f) m, %.1f mm above the table\n", attempt,
-                grasp->position.x(), grasp->position.y(), grasp->position.z(),
-                1000 * grasp->height);
-  else
-    std::printf("attempt %d: the grasp heuristic found no point behind the waist\n", attempt);
-
-  std::vector<abcm::robot::RodWaypoint<double>> waypoints;
-  abcm::robot::RodPlan<double> plan;
-  double rod_progress = 0;  // waypoints travelled
-  const double waypoint_step = 0.01;
-  abcm::robot::DressingObservation<double> obs;
-  std::vector<std::uint8_t> mask;
-  for (int f = 1; f <= opt.frames; ++f) {
-    frame = scenario.step();
-    const auto cloud = abcm::perception::OrganizedCloud<double>::from_packed(
-        frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
-    // what the robot knows of other objects: its own arm (the simulator's hand labels)
-    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
-    if (frame.label.data.size() == mask.size())
-      for (std::size_t i = 0; i < mask.size(); ++i)
-        mask[i] = frame.label.data[i] == abcm::sim::kLabelHand ? 1 : 0;
-    tracker.track(garment, cloud, mask.data());
-    const double s = abcm::relative_opening_size(garment.opening_points(entry));
-    const double s_true = frame.truth.openings[std::size_t(entry)].opening_size;
-    rec.time.push_back(frame.time);
-    rec.s_model.push_back(s);
-    rec.s_true.push_back(s_true);
-    if (frame.truth.grasped && rec.grasp_frame < 0) {
-      rec.grasp_frame = f;
-      if (grasp) rec.grasp_distance_mm = 1000 * (grasp->position - frame.truth.hand).norm();
-    }
-    obs.grasped = frame.truth.grasped;
-    obs.opening_size = s;
-    obs.rod_at_target = !waypoints.empty() && rod_progress >= double(waypoints.size() - 1);
-    const auto before = task.phase();
-    const auto phase = task.update(obs);
-    if (phase == abcm::robot::DressingPhase::Insert && waypoints.empty()) {
-      // Step 2a: the trajectory from the skeleton model, static from now on (Sec. VIII-C).
-      rec.open_frame = f;
-      const auto path = abcm::dressing_path(garment, target);
-      // The robot stands at the waist side of the table (Sec. VIII-C set-up): the waist
-      // midway between the arms, 0.65 m in front of their bases, the path running away
-      // from the robot inside the right arm's workspace.
-      const Iso world = abcm::robot::table_pose_for_path(path);
-      for (const auto& w : abcm::robot::rod_waypoints(path, waypoint_step, 0.08))
-        waypoints.push_back({world * w.tip, world.linear() * w.axis});
-      Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
-      q0[1] = 0.6;
-      q0[3] = 1.2;
-      q0[5] = 0.8;
-      plan = abcm::robot::plan_rod_motion(arms.right, waypoints, q0);
-      rec.waypoints = int(waypoints.size());
-      for (bool r : plan.reached)
-        rec.reached += r ? 1 : 0;
-      rec.max_tip_error_mm = 1000 * plan.max_position_error;
-      std::printf(
-          "attempt %d frame %3d: S = %.2f > 0.5, rod path %.2f m, %d waypoints, IK "
-          "reached %d (max tip error %.2f mm)\n",
-          attempt, f, s, path.length(), rec.waypoints, rec.reached, rec.max_tip_error_mm);
-    }
-    if (phase == abcm::robot::DressingPhase::Insert)
-      rod_progress += opt.rod_speed / 30.0 / waypoint_step;
-    std::printf("attempt %d frame %3d  %-7s  S model %.3f  truth %.3f%s\n", attempt, f,
-                abcm::robot::dressing_phase_name(phase), s, s_true,
-                phase == abcm::robot::DressingPhase::Insert && !waypoints.empty()
-                    ? ("  rod " +
-                       std::to_string(int(
-                           100.0 * std::min(1.0, rod_progress / double(waypoints.size() - 1)))) +
-                       " %")
-                          .c_str()
-                    : "");
-    if (before != phase && phase == abcm::robot::DressingPhase::Grasp) {
-      rec.failure_frame = f;
-      std::printf("attempt %d frame %3d: S dropped to %.2f: the grasp failed, grasping again\n",
-                  attempt, f, s);
-      break;
-    }
-    if (phase == abcm::robot::DressingPhase::Done) {
-      rec.done_frame = f;
-      break;
-    }
-    if (phase == abcm::robot::DressingPhase::Aborted) break;
-  }
-  return rec;
-}
 
 const char* kDressUsage =
-    "usage: abcm dress [--seed S] [--frames N] [--no-slip] [--out DIR]\n"
-    "  The dressing task of Sec. VIII-C on the simulated `dress` scenario: grasp\n"
-    "  heuristic, opening-size monitor with failure detection, rod slid through the\n"
-    "  left pant leg by a PA-10 arm. Writes DIR/dress.svg (S over time) and\n"
-    "  DIR/dress.json (summary).\n";
+    "usage: abcm dress [--seed S] [--trials N] [--garment pants|shorts|leg_warmer]\n"
+    "                  [--size child|adult] [--perception tracked|oracle] [--slip|--no-slip]\n"
+    "                  [--rod-radius M] [--max-time T] [--render-robot] [--verbose]\n"
+    "                  [--out DIR]\n"
+    "  Closed-loop dressing in the simulation: the robot grasps, lifts, watches S and slides\n"
+    "  a rod through the garment; the ground truth judges each trial. Trial i uses seed S+i;\n"
+    "  with N > 1 the size (unless --size), cloth stiffness and slip time are random and\n"
+    "  every other trial slips (unless --slip/--no-slip). Writes DIR/trials.json, and for the\n"
+    "  first trial DIR/dress.svg (S over time with the phases, Fig. 8) and\n"
+    "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n";
 
-void plot_s(const std::string& path, const std::vector<AttemptRecord>& attempts) {
-  std::vector<abcm::io::PlotSeries> series;
-  for (std::size_t a = 0; a < attempts.size(); ++a) {
-    const std::string name = "attempt " + std::to_string(a + 1);
-    series.push_back({name + " (tracked)", attempts[a].time, attempts[a].s_model, "", false});
-    series.push_back({name + " (truth)", attempts[a].time, attempts[a].s_true, "", false});
-  }
+abcm::cli::DressTrialOptions trial_options(const DressOptions& opt, int i) {
+  abcm::cli::DressTrialOptions t;
+  t.category = opt.garment;
+  t.seed = opt.seed + std::uint64_t(i);
+  t.oracle = opt.perception == "oracle";
+  t.rod_radius = opt.rod_radius;
+  t.max_time = opt.max_time;
+  t.verbose = opt.verbose;
+  t.render_robot = opt.render_robot;
+  std::mt19937_64 rng(abcm::sim::detail::mix64(t.seed * 31 + 5));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const bool random_size = opt.size.empty() && opt.trials > 1;
+  const double size_draw = u(rng);
+  t.size = opt.size.empty() ? (random_size && size_draw < 0.5 ? "adult" : "child") : opt.size;
+  const double stiff = u(rng), when = u(rng);
+  if (opt.trials > 1) t.bend_compliance = 5e-5 * std::pow(20.0, stiff);  // 5e-5 .. 1e-3
+  t.slip = opt.slip >= 0 ? opt.slip == 1 : (opt.trials == 1 ? true : i % 2 == 1);
+  t.slip_after = opt.trials > 1 ? 0.6 * when : 0.2;
+  return t;
+}
+
+// Phase colours of the S plot and the views.
+const char* phase_colour(int p) {
+  static const char* c[] = {"#fde0dd", "#e0ecf4", "#e5f5e0", "#f0f0f0", "#f0f0f0"};
+  return c[std::max(0, std::min(4, p))];
+}
+
+void plot_s(const std::string& path, const abcm::cli::DressTrialResult& r) {
+  std::vector<abcm::io::PlotSeries> series{{"S tracked model", r.time, r.s_model, "", false},
+                                           {"S truth", r.time, r.s_true, "", false}};
   abcm::io::PlotOptions po;
-  po.title = "Relative opening size S of the waist (Eq. 26) during the dressing task";
+  po.title = "S of the entry opening (Eq. 26); phases: red grasp, blue lift, green insert";
   po.x_label = "time (s)";
   po.y_label = "S";
   po.y_min = 0;
   po.y_max = 1;
   po.y_lines = {0.5};
-  abcm::io::line_plot(series, po).save(path);
+  auto svg = abcm::io::line_plot(series, po);
+  const auto f = abcm::io::plot_frame(series, po);
+  std::size_t a = 0;
+  for (std::size_t i = 1; i <= r.phase.size(); ++i)
+    if (i == r.phase.size() || r.phase[i] != r.phase[a]) {
+      const double x0 = f.px(i == 1 ? 0 : r.time[a]), x1 = f.px(r.time[i - 1]);
+      abcm::io::SvgStyle band;
+      band.stroke = "none";
+      band.fill = phase_colour(r.phase[a]);
+      svg.rect(x0, f.top - 14, std::max(1.0, x1 - x0), 10, band);
+      abcm::io::SvgTextStyle ts;
+      ts.size = 9;
+      if (x1 - x0 > 25)
+        svg.text(x0 + 2, f.top - 6,
+                 abcm::robot::dressing_phase_name(abcm::robot::DressingPhase(r.phase[a])), ts);
+      a = i;
+    }
+  svg.save(path);
+}
+
+/// Top (x-y) and side (x-z) views of the robot's world at the trial's snapshots.
+void plot_views(const std::string& path, const abcm::cli::DressTrialResult& r) {
+  const double W = 320, H = 230, scale = 150;  // px per metre
+  const double x0 = -0.75;
+  abcm::io::Svg svg(W * double(std::max<std::size_t>(1, r.snapshots.size())), 2 * H + 20, "white");
+  Eigen::Isometry3d T;
+  T.matrix() = r.world_from_table;
+  for (std::size_t c = 0; c < r.snapshots.size(); ++c) {
+    const auto& s = r.snapshots[c];
+    for (int view = 0; view < 2; ++view) {  // 0 top, 1 side
+      const double ox = W * double(c), oy = view == 0 ? 20.0 : H + 20;
+      auto pix = [&](const abcm::Points3<double>& p) {
+        Eigen::Matrix<double, 2, Eigen::Dynamic> q(2, p.cols());
+        for (abcm::Index i = 0; i < p.cols(); ++i) {
+          const Eigen::Vector3d w = T * Eigen::Vector3d(p.col(i));
+          q(0, i) = ox + (w.x() - x0) * scale;
+          q(1, i) = view == 0 ? oy + H / 2 - w.y() * scale : oy + H - 15 - w.z() * scale;
+        }
+        return q;
+      };
+      abcm::io::SvgStyle frame_style;
+      frame_style.stroke = "#cccccc";
+      svg.rect(ox, oy, W - 4, H - 4, frame_style);
+      abcm::io::SvgTextStyle ts;
+      svg.text(ox + 6, oy + 14,
+               s.label + (view == 0 ? " (top)" : " (side)") +
+                   " t = " + std::to_string(s.time).substr(0, 4) + " s",
+               ts);
+      const auto cloth = pix(s.cloth);
+      abcm::io::SvgStyle dot;
+      dot.stroke = "none";
+      dot.fill = "#9e9ac8";
+      for (abcm::Index i = 0; i < cloth.cols(); i += 2)
+        svg.circle(cloth(0, i), cloth(1, i), 1.0, dot);
+      abcm::io::SvgStyle truth_style, model_style, arm_style, rod_style, path_style, tip_style;
+      truth_style.stroke = "#2ca02c";
+      truth_style.stroke_width = 1.5;
+      model_style.stroke = "#ff7f0e";
+      model_style.dash = "3 2";
+      arm_style.stroke = "#555555";
+      arm_style.stroke_width = 3;
+      rod_style.stroke = "#8c564b";
+      rod_style.stroke_width = 2 * 0.025 * scale;
+      rod_style.opacity = 0.6;
+      path_style.stroke = "#1f77b4";
+      path_style.dash = "4 3";
+      tip_style.stroke = "#1f77b4";
+      tip_style.stroke_width = 2;
+      for (const auto& l : s.true_loops)
+        svg.polygon(pix(l), truth_style);
+      for (const auto& l : s.model_loops)
+        svg.polygon(pix(l), model_style);
+      svg.polyline(pix(s.left_arm), arm_style);
+      svg.polyline(pix(s.right_arm), arm_style);
+      abcm::Points3<double> rod(3, 2);
+      rod << s.rod_end, s.rod_tip;
+      svg.polyline(pix(rod), rod_style);
+      if (s.path.cols() > 1) svg.polyline(pix(s.path), path_style);
+      if (s.tip_path.cols() > 1) svg.polyline(pix(s.tip_path), tip_style);
+    }
+  }
+  svg.save(path);
+}
+
+abcm::io::Json trial_json(const abcm::cli::DressTrialOptions& t,
+                          const abcm::cli::DressTrialResult& r) {
+  using abcm::io::Json;
+  Json delays = Json::array();
+  for (double d : r.slip_detection_delay_s)
+    delays.push_back(d);
+  auto number_or_null = [](double v) { return v == v ? Json(v) : Json(); };
+  return Json::object({{"seed", double(t.seed)},
+                       {"garment", t.category},
+                       {"size", t.size},
+                       {"perception", t.oracle ? "oracle" : "tracked"},
+                       {"bend_compliance", t.bend_compliance},
+                       {"success", r.success},
+                       {"failure", r.failure.empty() ? Json() : Json(r.failure)},
+                       {"grasps", r.grasps},
+                       {"empty_grasps", r.empty_grasps},
+                       {"slips", r.slips},
+                       {"slips_detected", r.slips_detected},
+                       {"slip_detection_delay_s", delays},
+                       {"insert_true_s", number_or_null(r.insert_true_s)},
+                       {"insert_model_s", number_or_null(r.insert_model_s)},
+                       {"contacts", double(r.contacts)},
+                       {"drag_m", r.drag},
+                       {"entry_linking", double(r.entry_linking)},
+                       {"target_linking", double(r.target_linking)},
+                       {"sim_time_s", r.sim_time}});
 }
 
 int run_dress(const std::vector<std::string>& args) {
   DressOptions opt;
   abcm::cli::ArgParser parser("abcm dress", kDressUsage);
-  parser.value("--seed", opt.seed).value("--frames", opt.frames).value("--out", opt.out_dir);
-  parser.flag("--no-slip", opt.slip, false);
+  parser.value("--seed", opt.seed)
+      .value("--trials", opt.trials)
+      .value("--garment", opt.garment)
+      .value("--size", opt.size)
+      .value("--perception", opt.perception)
+      .value("--rod-radius", opt.rod_radius)
+      .value("--max-time", opt.max_time)
+      .value("--out", opt.out_dir);
+  parser.flag("--slip", opt.slip, 1)
+      .flag("--no-slip", opt.slip, 0)
+      .flag("--verbose", opt.verbose, true)
+      .flag("--render-robot", opt.render_robot, true);
   if (!parser.parse(args)) return 0;
-  abcm::cli::require(opt.frames >= 1, "--frames must be >= 1");
+  abcm::cli::require(opt.trials >= 1, "--trials must be >= 1");
+  abcm::cli::require_one_of("--perception", opt.perception, {"tracked", "oracle"});
+  if (!opt.size.empty()) abcm::cli::require_one_of("--size", opt.size, {"child", "adult"});
+  abcm::cli::require(opt.rod_radius > 0 && opt.max_time > 0,
+                     "--rod-radius and --max-time must be > 0");
   std::filesystem::create_directories(opt.out_dir);
-  abcm::robot::DressingTask<double> task(3);
-  const auto arms = abcm::robot::DualArm<double>::side_by_side();
-  std::vector<AttemptRecord> attempts;
-  for (int attempt = 1; attempt <= 3; ++attempt) {
-    // After a failure the garment lies on the table again: the next grasp starts anew.
-    attempts.push_back(run_attempt(opt, opt.slip && attempt == 1, task, arms, attempt));
-    const auto p = task.phase();
-    if (p == abcm::robot::DressingPhase::Done || p == abcm::robot::DressingPhase::Aborted) break;
-    if (attempts.back().failure_frame < 0) break;  // ran out of frames
-  }
-  const bool done = task.phase() == abcm::robot::DressingPhase::Done;
-  plot_s(opt.out_dir + "/dress.svg", attempts);
   abcm::io::Json list = abcm::io::Json::array();
-  for (const auto& a : attempts)
-    list.push_back(abcm::io::Json::object({{"grasp_frame", a.grasp_frame},
-                                           {"grasp_heuristic_distance_mm", a.grasp_distance_mm},
-                                           {"open_frame", a.open_frame},
-                                           {"failure_frame", a.failure_frame},
-                                           {"done_frame", a.done_frame},
-                                           {"rod_waypoints", a.waypoints},
-                                           {"rod_waypoints_reached", a.reached},
-                                           {"rod_max_tip_error_mm", a.max_tip_error_mm}}));
-  const abcm::io::Json summary = abcm::io::Json::object({{"garment", "pants"},
-                                                         {"scenario", "dress"},
-                                                         {"seed", double(opt.seed)},
-                                                         {"completed", done},
-                                                         {"grasps", task.grasps()},
-                                                         {"failures_detected", task.failures()},
-                                                         {"attempts", list}});
-  abcm::io::write_json(opt.out_dir + "/dress.json", summary);
+  int successes = 0;
+  std::printf("%-5s %-6s %-6s %-8s %-5s %-9s %-7s %-8s %-7s %s\n", "trial", "seed", "size",
+              "success", "slips", "detected", "delay", "insert_S", "drag_cm", "failure");
+  for (int i = 0; i < opt.trials; ++i) {
+    const auto t = trial_options(opt, i);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = abcm::cli::run_dress_trial(t);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    successes += r.success ? 1 : 0;
+    double delay = 0;
+    for (double d : r.slip_detection_delay_s)
+      delay = std::max(delay, d);
+    std::printf("%-5d %-6llu %-6s %-8s %-5d %-9d %-7.2f %-8.2f %-7.2f %s (%.1f s)\n", i + 1,
+                static_cast<unsigned long long>(t.seed), t.size.c_str(), r.success ? "yes" : "no",
+                r.slips, r.slips_detected, delay, r.insert_true_s, 100 * r.drag, r.failure.c_str(),
+                wall);
+    std::fflush(stdout);
+    list.push_back(trial_json(t, r));
+    if (i == 0) {
+      plot_s(opt.out_dir + "/dress.svg", r);
+      plot_views(opt.out_dir + "/dress_views.svg", r);
+    }
+  }
+  const abcm::io::Json doc = abcm::io::Json::object(
+      {{"format", "abcm-dress-trials"},
+       {"format_version", 1},
+       {"garment", opt.garment},
+       {"perception", opt.perception},
+       {"trials", list},
+       {"summary", abcm::io::Json::object({{"successes", successes}, {"trials", opt.trials}})}});
+  abcm::io::write_json(opt.out_dir + "/trials.json", doc);
   std::printf(
-      "dressing task %s after %d grasp(s), %d failure(s) detected; wrote %s/dress.svg "
-      "and %s/dress.json\n",
-      done ? "completed" : "NOT completed", task.grasps(), task.failures(), opt.out_dir.c_str(),
-      opt.out_dir.c_str());
-  return done ? 0 : 1;
+      "%d of %d trials succeeded by the ground truth; wrote %s/trials.json, dress.svg, "
+      "dress_views.svg\n",
+      successes, opt.trials, opt.out_dir.c_str());
+  return successes == opt.trials ? 0 : 1;
 }
 
-const abcm::cli::Registration reg("dress", "run the end-to-end dressing task (Sec. VIII-C)",
+const abcm::cli::Registration reg("dress",
+                                  "closed-loop dressing trials judged by the ground truth "
+                                  "(Sec. VIII-C)",
                                   run_dress);
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include "sim/camera.hpp"
 #include "sim/cloth.hpp"
+#include "sim/dressing_truth.hpp"
+#include "sim/dressing_world.hpp"
 #include "sim/garment_mesh.hpp"
 #include "sim/garment_template.hpp"
 #include "sim/hand.hpp"

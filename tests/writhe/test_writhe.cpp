@@ -451,3 +451,48 @@ TEST_CASE("WritheTracker: exact O(N) updates between resyncs", "[writhe][tracker
   CHECK(std::abs(tracker.update(mirrored) + abcm::writhe(P)) < 1e-10);
   CHECK(tracker.resynced());
 }
+
+namespace {
+
+/// A circle of `n` points, radius `r`, centre `c`, in the plane spanned by `u`, `v`.
+template <class S>
+Points3<S> circle_in_plane(int n, double r, const Eigen::Vector3d& c, const Eigen::Vector3d& u,
+                           const Eigen::Vector3d& v) {
+  Points3<S> P(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * kPi * k / n;
+    P.col(k) = (c + r * (std::cos(t) * u + std::sin(t) * v)).cast<S>();
+  }
+  return P;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("linking number of two closed polygons: Hopf link, unlinked, signs", "[writhe]",
+                   float, double) {
+  using S = TestType;
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY(),
+                        ez = Eigen::Vector3d::UnitZ();
+  const auto a = circle_in_plane<S>(24, 1.0, Eigen::Vector3d::Zero(), ex, ey);
+  // a circle in the xz plane through the disc of a: a Hopf link
+  const auto b = circle_in_plane<S>(17, 1.0, ex, ex, ez);
+  const auto lk = abcm::linking_number(a, b);
+  CHECK(std::abs(lk.value) == 1);
+  CHECK(lk.residual < 1e-3);
+  // reversing one curve flips the sign, swapping does not
+  const Points3<S> b_rev = b.rowwise().reverse();
+  CHECK(abcm::linking_number(a, b_rev).value == -lk.value);
+  CHECK(abcm::linking_number(b, a).value == lk.value);
+  // right-handed: a counter-clockwise about +z, b passing up (+z) through its disc
+  const auto up = circle_in_plane<S>(20, 1.0, ex, -ex, ez);  // at the origin going +z
+  CHECK(abcm::gauss_linking_integral(a, up) == Approx(1.0).margin(1e-3));
+  // the same circle moved beside a: unlinked
+  const auto c = circle_in_plane<S>(17, 1.0, Eigen::Vector3d(3.5, 0, 0), ex, ez);
+  CHECK(abcm::linking_number(a, c).value == 0);
+  CHECK(std::abs(abcm::gauss_linking_integral(a, c)) < 1e-6);
+  // degenerate input: no NaN, 0
+  Points3<S> bad = b;
+  bad(0, 3) = std::numeric_limits<S>::quiet_NaN();
+  CHECK(abcm::gauss_linking_integral(a, bad) == 0.0);
+  CHECK(abcm::linking_number(a, Points3<S>(3, 1)).value == 0);
+}

@@ -30,12 +30,16 @@ struct OpeningMonitorSettings {
   int confirm_frames = 3;
   /// Frames after reset() within which the opening must open; 0 = wait forever.
   int open_timeout_frames = 0;
+  /// While not yet open: S below its peak since reset() by more than this (for
+  /// `confirm_frames`) is a failure too, a garment that slipped during the lift; 0 = off.
+  Scalar peak_drop = Scalar(0);
 };
 
 /// @brief Tracks S frame by frame and reports Closed -> Open -> (Failed).
 ///
 /// A failure is a sustained drop of S after the opening was open (the garment slipped
-/// out of the hand, Fig. 8), or the opening not opening within the timeout. After a
+/// out of the hand, Fig. 8), optionally a sustained fall of S from its peak before it
+/// opened (`peak_drop`), or the opening not opening within the timeout. After a
 /// failure the caller grasps again and calls reset().
 template <class Scalar>
 class OpeningMonitor {
@@ -46,6 +50,8 @@ class OpeningMonitor {
         s_.open_timeout_frames < 0)
       throw std::invalid_argument(
           "abcm::robot::OpeningMonitor: need drop <= open threshold, confirm_frames >= 1");
+    if (!(s_.peak_drop >= Scalar(0)))
+      throw std::invalid_argument("abcm::robot::OpeningMonitor: need peak_drop >= 0");
   }
 
   /// @brief Feeds the opening size of the next frame; returns the new state. A non-finite
@@ -58,7 +64,10 @@ class OpeningMonitor {
     switch (state_) {
       case OpeningState::Closed:
         above_ = opening_size > s_.open_threshold ? above_ + 1 : 0;
-        if (above_ >= s_.confirm_frames) {
+        below_ = s_.peak_drop > Scalar(0) && opening_size < peak_ - s_.peak_drop ? below_ + 1 : 0;
+        if (below_ >= s_.confirm_frames) {
+          state_ = OpeningState::Failed;
+        } else if (above_ >= s_.confirm_frames) {
           state_ = OpeningState::Open;
           below_ = 0;
         } else if (s_.open_timeout_frames > 0 && frames_ >= s_.open_timeout_frames) {

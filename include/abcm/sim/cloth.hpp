@@ -49,6 +49,37 @@ struct TableContactConstraint {
   }
 };
 
+/// @brief A rigid capsule that the cloth particles cannot enter (e.g. a rod): the points
+/// within `radius` of the segment from `a` to `b` (table frame, metres).
+template <class Scalar>
+struct CapsuleCollider {
+  Vec3<Scalar> a = Vec3<Scalar>::Zero();  ///< one end of the axis segment
+  Vec3<Scalar> b = Vec3<Scalar>::Zero();  ///< the other end
+  Scalar radius = Scalar(0.025);          ///< radius, metres
+
+  /// @brief Moves `p` onto the capsule surface if it is inside (along the shortest way out,
+  /// perpendicular to the axis); returns the distance moved (0 outside).
+  template <class P>
+  Scalar push_out(P&& p) const {
+    using std::sqrt;
+    const Vec3<Scalar> ab = b - a;
+    const Scalar len2 = ab.squaredNorm();
+    Scalar t = len2 > Scalar(0) ? (Vec3<Scalar>(p) - a).dot(ab) / len2 : Scalar(0);
+    t = t < Scalar(0) ? Scalar(0) : (t > Scalar(1) ? Scalar(1) : t);
+    const Vec3<Scalar> c = a + t * ab;
+    Vec3<Scalar> d = Vec3<Scalar>(p) - c;
+    const Scalar dist = d.norm();
+    if (!(dist < radius)) return Scalar(0);
+    if (dist > Scalar(1e-9) * radius) {
+      d /= dist;
+    } else {  // on the axis: out along any perpendicular
+      d = len2 > Scalar(0) ? Vec3<Scalar>(ab.unitOrthogonal()) : Vec3<Scalar>::UnitZ();
+    }
+    p = c + radius * d;
+    return radius - dist;
+  }
+};
+
 /// @brief Parameters of the cloth simulation (SI units; all particles have unit mass).
 template <class Scalar>
 struct ClothSettings {
@@ -148,6 +179,25 @@ class Cloth {
   /// The grasped vertices.
   const std::vector<Index>& grasped() const { return grasped_; }
 
+  /// @brief Replaces the rigid colliders (capsules, table frame) that the free particles are
+  /// pushed out of in every step: after the prediction and again after the constraint
+  /// sweeps, so no free particle ends a step inside one. Contact is frictionless; grasped
+  /// particles are not pushed. Reuses the list's storage (no allocation for the same count).
+  void set_colliders(const std::vector<CapsuleCollider<Scalar>>& colliders) {
+    colliders_.assign(colliders.begin(), colliders.end());
+  }
+  /// The colliders.
+  const std::vector<CapsuleCollider<Scalar>>& colliders() const { return colliders_; }
+  /// Particle-steps with the predicted position inside a collider, since reset_contacts().
+  long contact_count() const { return contact_count_; }
+  /// Sum over those particle-steps of the depth pushed out, metres, since reset_contacts().
+  Scalar contact_push() const { return contact_push_; }
+  /// Sets contact_count() and contact_push() to 0.
+  void reset_contacts() {
+    contact_count_ = 0;
+    contact_push_ = Scalar(0);
+  }
+
   /// @brief Advances the cloth by one fixed time step.
   void step() {
     using std::exp;
@@ -163,12 +213,14 @@ class Cloth {
     }
     for (std::size_t k = 0; k < grasped_.size(); ++k)
       x_.col(grasped_[k]) = hand_ + hand_rotation_ * offsets_[k];
+    collide(true);
     pred_z_ = x_.row(2).transpose();
     SolverSettings<Scalar> s;
     s.iterations = settings_.iterations;
     s.time_step = dt;
     s.measure = false;
     solver_.solve(x_, w_, s);
+    collide(false);
     apply_friction();
     const Scalar vmax = settings_.max_speed;
     for (Index i = 0; i < n; ++i) {
@@ -185,6 +237,25 @@ class Cloth {
   long steps() const { return steps_; }
 
  private:
+  /// Pushes free particles out of the colliders; `count` adds them to the contact figures.
+  void collide(bool count) {
+    if (colliders_.empty()) return;
+    for (Index i = 0; i < x_.cols(); ++i) {
+      if (w_[i] == Scalar(0)) continue;
+      Scalar moved = Scalar(0);
+      for (const auto& c : colliders_)
+        moved += c.push_out(x_.col(i));
+      if (moved > Scalar(0)) {
+        // a particle pushed into the table by a collider stays above it
+        if (x_(2, i) < min_z_[i]) x_(2, i) = min_z_[i];
+        if (count) {
+          ++contact_count_;
+          contact_push_ += moved;
+        }
+      }
+    }
+  }
+
   void apply_friction() {
     using std::sqrt;
     const Scalar mu = settings_.friction;
@@ -207,6 +278,9 @@ class Cloth {
   ClothSolver solver_;
   std::vector<Index> grasped_;
   std::vector<Vec3<Scalar>> offsets_;
+  std::vector<CapsuleCollider<Scalar>> colliders_;
+  long contact_count_ = 0;
+  Scalar contact_push_ = Scalar(0);
   Vec3<Scalar> hand_ = Vec3<Scalar>::Zero();
   Eigen::Matrix<Scalar, 3, 3> hand_rotation_ = Eigen::Matrix<Scalar, 3, 3>::Identity();
   long steps_ = 0;

@@ -29,9 +29,10 @@
 
 namespace abcm::sim {
 
-/// The scenario names: "flat", "lift", "cap", "dress".
+/// The scenario names: "flat", "lift", "cap", "dress", and "robot" (placed as "dress", no
+/// scripted hand: a controller drives the cloth through mutable_cloth(), e.g. DressingWorld).
 inline const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names{"flat", "lift", "cap", "dress"};
+  static const std::vector<std::string> names{"flat", "lift", "cap", "dress", "robot"};
   return names;
 }
 
@@ -150,7 +151,7 @@ class Scenario {
       known = known || n == scenario;
     if (!known)
       throw std::invalid_argument("abcm::sim::Scenario: unknown scenario '" + scenario +
-                                  "' (flat, lift, cap, dress)");
+                                  "' (flat, lift, cap, dress, robot)");
     if (options.steps_per_frame < 1 || !(options.frame_rate > Scalar(0)))
       throw std::invalid_argument("abcm::sim::Scenario: need frame_rate > 0, steps_per_frame >= 1");
     options_.cloth.time_step = Scalar(1) / (options.frame_rate * Scalar(options.steps_per_frame));
@@ -179,6 +180,11 @@ class Scenario {
   Scalar time() const { return Scalar(frame_) / options_.frame_rate; }
   /// The hand trajectory of the scenario.
   const HandTrajectory<Scalar>& hand_trajectory() const { return trajectory_; }
+  /// @brief The cloth, for a controller that grasps, moves and collides with it (scenario
+  /// "robot"); the scripted scenarios drive it themselves.
+  Cloth<Scalar>& mutable_cloth() { return *cloth_; }
+  /// @brief Extra occluders (robot arms, a rod) rendered from now on with kLabelHand.
+  void set_occluders(std::vector<ArmMesh<Scalar>> meshes) { occluders_ = std::move(meshes); }
   /// Garment colour (RGB in [0, 1]).
   const Vec3<Scalar>& garment_color() const { return albedo_; }
 
@@ -270,6 +276,8 @@ class Scenario {
       const auto arm = make_arm_mesh<Scalar>(hand_now_, hand_now_ + shoulder_offset_);
       renderer.draw(buf, arm.vertices, arm.triangles, skin_, kLabelHand);
     }
+    for (const auto& m : occluders_)
+      renderer.draw(buf, m.vertices, m.triangles, skin_, kLabelHand);
     if (options_.crossing_arm) {
       const Scalar phase = std::fmod(t / Scalar(4), Scalar(1));
       const Vec3<Scalar> p(Scalar(-0.5) + phase, Scalar(-0.05), Scalar(0.22));
@@ -371,7 +379,7 @@ class Scenario {
   void build_trajectory(std::mt19937_64& rng) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     trajectory_.keys.clear();
-    if (name_ == "flat") return;
+    if (name_ == "flat" || name_ == "robot") return;
     const Index entry = template_.entry_index();
     const auto& op = template_.openings[std::size_t(entry)];
     const Eigen::Matrix<Scalar, 2, 1> ta = template_.outline.col(op.from),
@@ -534,6 +542,7 @@ class Scenario {
   int frame_ = 0;
   RenderBuffers buffers_;
   std::vector<std::uint8_t> scratch_;
+  std::vector<ArmMesh<Scalar>> occluders_;
 };
 
 /// Double-precision scenario.

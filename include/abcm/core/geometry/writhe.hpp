@@ -12,7 +12,8 @@
 ///   self-intersecting chain has no writhe);
 /// - writhe_cwf(P): Eq. (12), Wr = Lk - Tw with a virtual companion curve;
 /// - writhe_gradient(P, G), writhe_and_gradient(P, G): the analytic gradient,
-///   O(N) (see writhe_gradient()).
+///   O(N) (see writhe_gradient());
+/// - gauss_linking_integral(A, B), linking_number(A, B): the linking of two closed polygons.
 ///
 /// Sign convention exactly as Eq. (11) prints it,
 /// \f$ Wr = \frac{1}{4\pi}\oint\oint (dr_1 \times dr_2) \cdot \frac{r_1 - r_2}{|r_1 - r_2|^3} \f$:
@@ -470,6 +471,53 @@ ScalarOf<Derived> writhe_and_gradient(const Eigen::MatrixBase<Derived>& P,
   return writhe(P);
 }
 
+/// @brief The Gauss linking integral of two closed polygons A (3 x N) and B (3 x M),
+/// \f$ \frac{1}{4\pi}\oint_A\oint_B \frac{(r_A - r_B) \cdot (dr_A \times dr_B)}{|r_A - r_B|^3} \f$,
+/// evaluated exactly per segment pair as a solid angle (the kernel of writhe(), Klenin &
+/// Langowski 2000), O(N M), in double precision.
+///
+/// For two disjoint closed curves it is an integer, the linking number (up to rounding;
+/// see linking_number()): +1 for a right-handed Hopf link, 0 when one curve can be pulled
+/// away from the other. Sign: reversing either polygon flips it, swapping them does not.
+/// Zero-length segments contribute nothing; non-finite input or fewer than 2 points in
+/// either polygon give 0.
+template <class DerivedA, class DerivedB>
+double gauss_linking_integral(const Eigen::MatrixBase<DerivedA>& A,
+                              const Eigen::MatrixBase<DerivedB>& B) {
+  ABCM_ASSERT(A.rows() == 3 && B.rows() == 3, "abcm::gauss_linking_integral needs 3 x N inputs");
+  const Index n = A.cols(), m = B.cols();
+  if (n < 2 || m < 2 || !A.allFinite() || !B.allFinite()) return 0.0;
+  double half_sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Vec3<double> pi = A.col(i).template cast<double>(),
+                       pi1 = A.col(i + 1 == n ? 0 : i + 1).template cast<double>(), ai = pi1 - pi;
+    for (Index j = 0; j < m; ++j) {
+      const Vec3<double> pj = B.col(j).template cast<double>(),
+                         pj1 = B.col(j + 1 == m ? 0 : j + 1).template cast<double>(), aj = pj1 - pj;
+      half_sum +=
+          detail::pair_half_solid_angle<double>(pj - pi, pj1 - pi, pj1 - pi1, pj - pi1, ai, aj);
+    }
+  }
+  const double lk = -half_sum / (2.0 * double(EIGEN_PI));
+  return std::isfinite(lk) ? lk : 0.0;
+}
+
+/// @brief A linking number: the Gauss linking integral rounded, with its distance from the
+/// integer (small for well-separated curves; near 0.5 when the curves nearly touch).
+struct LinkingNumber {
+  long value = 0;         ///< Lk, an integer
+  double residual = 0.0;  ///< |integral - value|
+};
+
+/// @brief Linking number of two disjoint closed polygons (gauss_linking_integral() rounded).
+template <class DerivedA, class DerivedB>
+LinkingNumber linking_number(const Eigen::MatrixBase<DerivedA>& A,
+                             const Eigen::MatrixBase<DerivedB>& B) {
+  const double lk = gauss_linking_integral(A, B);
+  const double r = std::round(lk);
+  return {static_cast<long>(r), std::abs(lk - r)};
+}
+
 /// @brief Result of writhe_cwf(): the terms of Eq. (12).
 template <class Scalar>
 struct CwfWrithe {
@@ -597,17 +645,7 @@ CwfWrithe<ScalarOf<Derived>> writhe_cwf(const Eigen::MatrixBase<Derived>& P) {
     const double wn = w.norm();
     C.col(k) = Q.col(k) + eps * (wn > 1e-9 ? Vec3<double>(w / wn) : Vec3<double>(u.col(k)));
   }
-  // Gauss linking integral of the two polygons: Lk = (1/4pi) sum_ij I_ij.
-  double half_sum = 0;
-  for (Index i = 0; i < n; ++i) {
-    const Vec3<double> pi = Q.col(i), pi1 = Q.col(next(i)), ai = pi1 - pi;
-    for (Index j = 0; j < n; ++j) {
-      const Vec3<double> pj = C.col(j), pj1 = C.col(next(j)), aj = pj1 - pj;
-      half_sum +=
-          detail::pair_half_solid_angle<double>(pj - pi, pj1 - pi, pj1 - pi1, pj - pi1, ai, aj);
-    }
-  }
-  const double lk = -half_sum / (2.0 * double(EIGEN_PI));
+  const double lk = gauss_linking_integral(Q, C);
   const double lk_int = std::round(lk);
   out.linking_number = static_cast<long>(lk_int);
   out.linking_residual = S(std::abs(lk - lk_int));

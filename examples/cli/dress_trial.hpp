@@ -1,0 +1,463 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file dress_trial.hpp
+/// @brief One closed-loop dressing trial (Sec. VIII-C) in the simulation: two PA-10 arms
+/// act on a sim::DressingWorld. The left gripper, at the pose its forward kinematics gives,
+/// grasps where the grasp heuristic chose on the perceived model and lifts along an IK-planned
+/// line; the opening monitor watches S; once open, the right arm slides the rod (a capsule in
+/// the cloth solver) along the perceived dressing path. A slip releases the cloth; the
+/// monitor's failure sends the robot back to grasp the cloth as it lies. The ground truth
+/// (sim::judge_dressing) says whether the rod went through the garment.
+#pragma once
+
+#include <abcm/robot.hpp>
+#include <abcm/sim/dressing_world.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "track_session.hpp"
+
+namespace abcm::cli {
+
+/// Options of one dressing trial.
+struct DressTrialOptions {
+  std::string category = "pants";  ///< garment template
+  std::string size = "child";      ///< child or adult
+  std::uint64_t seed = 3;          ///< garment variation and placement, sensor noise
+  bool slip = false;               ///< the first grasp slips
+  double slip_after = 0.2;         ///< seconds after the first lift is complete
+  bool oracle = false;             ///< perception: the true model instead of the tracker
+  double bend_compliance = 2e-4;   ///< cloth stiffness (ClothSettings::bend_compliance)
+  double rod_radius = 0.025;       ///< m
+  double rod_speed = 0.30;         ///< m/s along the path
+  double lift_height = 0.14;       ///< m above the grasp point
+  double lift_pull = 0.06;         ///< m into the garment while lifting
+  double lift_speed = 0.10;        ///< m/s of the gripper
+  double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
+  double drag_bound = 0.03;        ///< m: the ground truth's bound on garment displacement
+  double max_time = 25.0;          ///< s of simulated time
+  int max_grasps = 3;              ///< grasps before the task aborts
+  /// Render the gripper and the rod into the camera images. Off by default: the tracker as
+  /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
+  /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
+  bool render_robot = false;
+  bool verbose = false;  ///< a line per frame on stdout
+};
+
+/// What the pictures of a trial show at one moment (table frame).
+struct DressSnapshot {
+  std::string label;                         ///< grasp, lift, insert, done
+  double time = 0;                           ///< s
+  Points3<double> cloth;                     ///< cloth particles
+  std::vector<Points3<double>> true_loops;   ///< true openings
+  std::vector<Points3<double>> model_loops;  ///< perceived openings
+  Points3<double> left_arm, right_arm;       ///< joint origins, base to tool
+  Vec3<double> rod_tip = Vec3<double>::Zero(), rod_end = Vec3<double>::Zero();  ///< the rod
+  Points3<double> path;      ///< planned rod tip waypoints (empty before)
+  Points3<double> tip_path;  ///< the rod tip's path so far
+};
+
+/// The result of one trial.
+struct DressTrialResult {
+  bool success = false;                        ///< by the ground truth
+  std::string failure;                         ///< empty on success
+  int grasps = 0;                              ///< grasps that closed on cloth
+  int empty_grasps = 0;                        ///< grasps that closed on nothing
+  int slips = 0;                               ///< slips injected
+  int slips_detected = 0;                      ///< of them, detected by the monitor
+  std::vector<double> slip_detection_delay_s;  ///< per detected slip
+  double insert_true_s = std::numeric_limits<double>::quiet_NaN();   ///< true S at insertion
+  double insert_model_s = std::numeric_limits<double>::quiet_NaN();  ///< perceived S then
+  long contacts = 0;  ///< rod-cloth contacts (particle-steps) while inserting
+  double drag = 0;    ///< garment displacement by the rod, m
+  long entry_linking = 0, target_linking = 0;  ///< of the tip path with the true loops
+  double sim_time = 0;                         ///< s simulated
+  std::vector<double> time, s_model, s_true;   ///< S of b_0 per frame (Fig. 8)
+  std::vector<int> phase;                      ///< DressingPhase per frame
+  std::vector<DressSnapshot> snapshots;        ///< grasp, lift, insert, done
+  /// the robot's world from the table frame (x away from the robot, z up)
+  Eigen::Matrix4d world_from_table = Eigen::Matrix4d::Identity();
+};
+
+namespace detail {
+
+using Iso = robot::SerialChain<double>::Isometry;
+
+/// A joint-space motion through IK waypoints, executed at a constant Cartesian speed.
+struct ArmMotion {
+  std::vector<VecX<double>> q;  ///< joint waypoints
+  double step = 0.01;           ///< Cartesian distance between waypoints, m
+  double progress = 0;          ///< in waypoints
+  bool reached = true;          ///< every waypoint converged
+  bool done() const { return q.empty() || progress >= double(q.size() - 1); }
+  /// Joints at the current progress (linear in joint space between waypoints).
+  VecX<double> at() const {
+    const double p = std::min(progress, double(q.size() - 1));
+    const std::size_t i = std::size_t(std::floor(p));
+    if (i + 1 >= q.size()) return q.back();
+    const double f = p - double(i);
+    return (1 - f) * q[i] + f * q[i + 1];
+  }
+  void advance(double speed, double dt) {
+    if (!q.empty()) progress = std::min(double(q.size() - 1), progress + speed * dt / step);
+  }
+};
+
+/// Straight tool line from `from` to `to` (world), IK every `step` from `q0`.
+inline ArmMotion plan_line(const robot::SerialChain<double>& arm, const Iso& from, const Iso& to,
+                           const VecX<double>& q0, robot::IkMode mode, double step = 0.01) {
+  ArmMotion m;
+  m.step = step;
+  const double len = (to.translation() - from.translation()).norm();
+  const int pieces = std::max(1, int(std::ceil(len / step)));
+  m.step = std::max(len / pieces, 1e-6);
+  const Eigen::Quaterniond qa(from.linear()), qb(to.linear());
+  VecX<double> q = q0;
+  m.q.push_back(q0);
+  for (int k = 1; k <= pieces; ++k) {
+    const double f = double(k) / pieces;
+    robot::IkTarget<double> t;
+    t.mode = mode;
+    t.position = from.translation() + f * (to.translation() - from.translation());
+    t.rotation = qa.slerp(f, qb).toRotationMatrix();
+    t.axis = t.rotation.col(2);
+    const auto r = robot::solve_ik(arm, t, q);
+    q = r.q;
+    m.reached = m.reached && r.converged;
+    m.q.push_back(q);
+  }
+  return m;
+}
+
+/// Joint origins of `arm` at `q`, base to tool centre point (world).
+inline Points3<double> joint_origins(const robot::SerialChain<double>& arm, const VecX<double>& q) {
+  Points3<double> p(3, arm.dof() + 2);
+  Iso T = arm.base();
+  p.col(0) = T.translation();
+  for (Index i = 0; i < arm.dof(); ++i) {
+    std::vector<robot::DhJoint<double>> js(arm.joints().begin(), arm.joints().begin() + i + 1);
+    const robot::SerialChain<double> sub(js, arm.base());
+    p.col(i + 1) = sub.forward(q.head(i + 1)).translation();
+  }
+  p.col(arm.dof() + 1) = arm.forward(q).translation();
+  return p;
+}
+
+}  // namespace detail
+
+/// @brief Runs one closed-loop dressing trial (see the file comment).
+inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
+  using detail::Iso;
+  using robot::DressingPhase;
+  DressTrialResult res;
+  sim::ScenarioOptions<double> so;
+  so.size = opt.size;
+  so.show_hand = false;
+  so.cloth.bend_compliance = opt.bend_compliance;
+  sim::DressingWorldSettings<double> ws;
+  ws.rod_radius = opt.rod_radius;
+  ws.render_robot = opt.render_robot;
+  sim::DressingWorld<double> world(opt.category, opt.seed, so, ws);
+  const auto& cam = world.scenario().camera();
+  const double dt = 1.0 / so.frame_rate;
+  sim::Frame<double> frame;
+  world.render(frame);
+
+  // Perception, in one place: the model of the garment from the current frame.
+  auto garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
+  perception::Tracker<double> tracker(tracker_settings(cam));
+  std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
+  auto perceive = [&]() {
+    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
+    if (frame.label.data.size() == mask.size())
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        mask[i] = frame.label.data[i] == sim::kLabelHand ? 1 : 0;
+    if (opt.oracle) {
+      garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
+      return;
+    }
+    const auto cloud = perception::OrganizedCloud<double>::from_packed(
+        frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
+    tracker.track(garment, cloud, mask.data());
+  };
+  const Index entry = garment.entry_index();
+  Index target = garment.find_opening("left_leg");
+  if (target < 0) target = garment.target_indices().front();
+
+  // The robot stands at the entry side of the table: the table pose in the robot's world
+  // from the first perceived dressing path (the robot positions itself once per garment).
+  auto arms = robot::DualArm<double>::side_by_side();
+  Iso gripper_tool = Iso::Identity();
+  gripper_tool.translation() = Vec3<double>(0, 0, 0.10);
+  arms.left.set_tool(gripper_tool);
+  const Iso world_table = robot::table_pose_for_path(dressing_path(garment, target));
+  const Iso table_world = world_table.inverse();
+  res.world_from_table = world_table.matrix();
+  auto to_table = [&](const Iso& T) { return Iso(table_world * T); };
+
+  // Home poses: the gripper 25 cm above the entry opening, pointing down; the rod 20 cm
+  // above and 15 cm before the entry, along the first path direction.
+  const Vec3<double> entry_w = world_table * garment.opening_center(entry);
+  Iso g_home = Iso::Identity();
+  g_home.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // tool z down
+  g_home.translation() = entry_w + Vec3<double>(0.08, 0.0, 0.25);
+  VecX<double> q_left = VecX<double>::Zero(7), q_right = VecX<double>::Zero(7);
+  {
+    robot::IkTarget<double> t;
+    t.position = g_home.translation();
+    t.rotation = g_home.linear();
+    VecX<double> q0 = VecX<double>::Zero(7);
+    q0 << 0.4, 0.6, 0, 1.4, 0, 1.1, 0;
+    q_left = robot::solve_ik(arms.left, t, q0).q;
+    robot::IkTarget<double> r;
+    r.mode = robot::IkMode::PositionAndAxis;
+    r.position = entry_w + Vec3<double>(-0.15, 0.0, 0.20);
+    r.axis = Vec3<double>(1, 0, -0.3).normalized();
+    q0 << 0, 0.6, 0, 1.2, 0, 0.8, 0;
+    q_right = robot::solve_ik(arms.right, r, q0).q;
+  }
+  detail::ArmMotion left_motion, rod_motion;
+  std::vector<robot::RodWaypoint<double>> rod_path;  // table frame
+
+  robot::OpeningMonitorSettings<double> ms;
+  ms.peak_drop = 0.15;
+  ms.open_timeout_frames = int(4.0 / dt);  // a lift that does not open the entry fails too
+  robot::DressingTask<double> task(opt.max_grasps, ms);
+  bool holding = false;  // what the robot believes: its gripper closed on cloth
+  bool slip_pending = opt.slip;
+  double slip_time = std::numeric_limits<double>::infinity();
+  double last_slip = std::numeric_limits<double>::quiet_NaN();
+  bool rod_out = false;  // retracting the rod
+  bool inserted = false, insert_pictured = false, want_insert = false;
+  Iso grasp_w = Iso::Identity();
+  Vec3<double> lift_w = Vec3<double>::Zero();
+  enum class GripStep { Plan, Approach, Descend, Lift } grip = GripStep::Plan;
+
+  auto snapshot = [&](const std::string& label) {
+    DressSnapshot s;
+    s.label = label;
+    s.time = frame.time;
+    s.cloth = world.cloth().positions();
+    for (const auto& o : frame.truth.openings)
+      s.true_loops.push_back(o.loop_table);
+    for (Index k = 0; k < garment.opening_count(); ++k)
+      s.model_loops.push_back(garment.opening_points(k));
+    auto to_t = [&](const Points3<double>& p) {
+      return Points3<double>((table_world.linear() * p).colwise() + table_world.translation());
+    };
+    s.left_arm = to_t(detail::joint_origins(arms.left, q_left));
+    s.right_arm = to_t(detail::joint_origins(arms.right, q_right));
+    s.rod_tip = world.rod_tip();
+    s.rod_end = world.rod_tip() - ws.rod_length * world.rod_axis();
+    s.path.resize(3, Index(rod_path.size()));
+    for (std::size_t i = 0; i < rod_path.size(); ++i)
+      s.path.col(Index(i)) = rod_path[i].tip;
+    s.tip_path = world.tip_path();
+    // the latest of each: a second grasp replaces the first one's picture
+    for (auto it = res.snapshots.begin(); it != res.snapshots.end(); ++it)
+      if (it->label == label) {
+        res.snapshots.erase(it);
+        break;
+      }
+    res.snapshots.push_back(std::move(s));
+  };
+
+  const int max_frames = int(std::ceil(opt.max_time / dt));
+  DressingPhase phase = task.phase();
+  for (int f = 1; f <= max_frames; ++f) {
+    // 1. the arms where their joints put them (forward kinematics), in the table frame
+    const Iso g_t = to_table(arms.left.forward(q_left));
+    world.move_gripper(g_t.translation(), g_t.linear());
+    const Iso r_t = to_table(arms.right.forward(q_right));
+    world.set_rod(r_t.translation(), r_t.linear().col(2));
+    // 2. a slip lets the cloth go
+    if (slip_pending && world.holding() && frame.time + dt >= slip_time) {
+      world.open_gripper();
+      slip_pending = false;
+      ++res.slips;
+      last_slip = frame.time + dt;
+    }
+    // 3. simulate, sense, perceive
+    world.advance();
+    world.render(frame);
+    perceive();
+    const double s = relative_opening_size(garment.opening_points(entry));
+    const double s_true = frame.truth.openings[std::size_t(entry)].opening_size;
+    res.time.push_back(frame.time);
+    res.s_model.push_back(s);
+    res.s_true.push_back(s_true);
+    // 4. decide
+    robot::DressingObservation<double> obs;
+    obs.grasped = holding;
+    obs.opening_size = s;
+    obs.rod_at_target = inserted && !rod_out && rod_motion.done();
+    const DressingPhase before = phase;
+    phase = task.update(obs);
+    res.phase.push_back(int(phase));
+    if (opt.verbose)
+      std::printf("t %5.2f  %-7s  S model %.3f  truth %.3f%s\n", frame.time,
+                  robot::dressing_phase_name(phase), s, s_true, world.holding() ? "  held" : "");
+    if (before != phase && phase == DressingPhase::Grasp) {
+      // the monitor saw the grasp fail: let go, pull the rod back, grasp again
+      if (last_slip == last_slip) {
+        ++res.slips_detected;
+        res.slip_detection_delay_s.push_back(frame.time - last_slip);
+        last_slip = std::numeric_limits<double>::quiet_NaN();
+      }
+      world.open_gripper();
+      holding = false;
+      grip = GripStep::Plan;
+      if (inserted) {
+        rod_out = true;
+        world.end_insertion();
+      }
+    }
+    if (phase == DressingPhase::Aborted) {
+      res.failure = "aborted after " + std::to_string(task.grasps()) + " grasps";
+      break;
+    }
+    if (phase == DressingPhase::Done) {
+      world.end_insertion();
+      snapshot("done");
+      break;
+    }
+    // 5. act
+    if (rod_out) {  // back along the rod path to its start
+      rod_motion.progress =
+          std::max(0.0, rod_motion.progress - opt.rod_speed * dt / rod_motion.step);
+      q_right = rod_motion.at();
+      if (rod_motion.progress <= 0) {
+        rod_out = inserted = false;
+        rod_path.clear();
+        rod_motion = {};
+      }
+    }
+    if (phase == DressingPhase::Grasp && !rod_out) {
+      const Iso g_now = arms.left.forward(q_left);
+      if (grip == GripStep::Plan) {
+        Points3<double> pts = (cam.rotation * frame.cloud.xyz).colwise() + cam.translation;
+        for (std::size_t i = 0; i < mask.size() && Index(i) < pts.cols(); ++i)
+          if (mask[i]) pts.col(Index(i)).setConstant(std::numeric_limits<double>::quiet_NaN());
+        const Vec3<double> inward = garment.center() - garment.opening_center(entry);
+        robot::GraspRegion<double> region;  // close behind the rim: lifting it opens b_0
+        region.max_depth = 0.05;
+        const auto grasp = robot::find_grasp(pts, garment.opening_points(entry), inward,
+                                             Vec3<double>::UnitZ().eval(), 0.0, region);
+        if (grasp) {
+          grasp_w = Iso::Identity();
+          grasp_w.linear() = world_table.linear() * grasp->rotation();
+          grasp_w.translation() = world_table * grasp->position;
+          Iso pre = grasp_w;
+          pre.translation() += Vec3<double>(0, 0, 0.08);
+          left_motion = detail::plan_line(arms.left, g_now, pre, q_left, robot::IkMode::Pose, 0.02);
+          const Vec3<double> pull = world_table.linear() * grasp->closing_axis;
+          lift_w =
+              grasp_w.translation() + opt.lift_pull * pull + Vec3<double>(0, 0, opt.lift_height);
+          grip = GripStep::Approach;
+        }
+      } else {
+        left_motion.advance(grip == GripStep::Approach ? 0.5 : 0.1, dt);
+        q_left = left_motion.at();
+        if (left_motion.done() && grip == GripStep::Approach) {
+          left_motion = detail::plan_line(arms.left, g_now, grasp_w, q_left, robot::IkMode::Pose);
+          grip = GripStep::Descend;
+        } else if (left_motion.done() && grip == GripStep::Descend) {
+          const Iso at = to_table(arms.left.forward(q_left));
+          if (world.close_gripper(at.translation(), at.linear())) {
+            holding = true;
+            ++res.grasps;
+            snapshot("grasp");
+            Iso up = grasp_w;
+            up.translation() = lift_w;
+            left_motion = detail::plan_line(arms.left, arms.left.forward(q_left), up, q_left,
+                                            robot::IkMode::Pose);
+            grip = GripStep::Lift;
+          } else {
+            ++res.empty_grasps;
+            if (res.empty_grasps >= opt.max_grasps) {
+              res.failure =
+                  "the grasp closed on nothing " + std::to_string(res.empty_grasps) + " times";
+              break;
+            }
+            grip = GripStep::Plan;
+          }
+        }
+      }
+    } else if (phase == DressingPhase::Lift || phase == DressingPhase::Insert) {
+      if (grip == GripStep::Lift) {
+        left_motion.advance(opt.lift_speed, dt);
+        q_left = left_motion.at();
+        if (left_motion.done() && slip_pending && res.grasps == 1 && !(slip_time < 1e300))
+          slip_time = frame.time + opt.slip_after;
+      }
+    }
+    if (phase == DressingPhase::Insert && before == DressingPhase::Lift) want_insert = true;
+    if (phase != DressingPhase::Insert) want_insert = false;
+    if (want_insert && !inserted && !rod_out && left_motion.done()) {
+      // Step 2a, once the lift is complete: the rod path from the perceived skeleton, static
+      // from now on.
+      want_insert = false;
+      res.insert_true_s = s_true;
+      res.insert_model_s = s;
+      snapshot("lift");
+      const auto path = dressing_path(garment, target);
+      rod_path = robot::rod_waypoints(path, 0.01, 0.08);
+      const Vec3<double> a = rod_path.back().axis;
+      const Vec3<double> end = rod_path.back().tip;
+      for (int k = 1; k <= int(std::ceil(opt.exit_length / 0.01)); ++k)
+        rod_path.push_back({Vec3<double>(end + 0.01 * k * a), a});
+      // the rod stays clear of the table
+      for (auto& w : rod_path)
+        w.tip.z() = std::max(w.tip.z(), opt.rod_radius + 0.008);
+      std::vector<robot::RodWaypoint<double>> wp;
+      // from where the rod is to the approach point, then along the path
+      const Vec3<double> now = arms.right.forward(q_right).translation();
+      const Vec3<double> first = world_table * rod_path.front().tip;
+      const Vec3<double> first_axis = world_table.linear() * rod_path.front().axis;
+      const int lead = std::max(1, int(std::ceil((first - now).norm() / 0.01)));
+      for (int k = 1; k < lead; ++k)
+        wp.push_back({Vec3<double>(now + (first - now) * (double(k) / lead)), first_axis});
+      for (const auto& w : rod_path)
+        wp.push_back({Vec3<double>(world_table * w.tip), world_table.linear() * w.axis});
+      const auto plan = robot::plan_rod_motion(arms.right, wp, q_right);
+      rod_motion = {};
+      rod_motion.q.push_back(q_right);
+      for (const auto& q : plan.joints)
+        rod_motion.q.push_back(q);
+      rod_motion.step = 0.01;
+      rod_motion.reached = plan.complete();
+      inserted = true;
+      insert_pictured = false;
+      world.begin_insertion();
+    }
+    if (phase == DressingPhase::Insert && inserted && !rod_out) {
+      rod_motion.advance(opt.rod_speed, dt);
+      q_right = rod_motion.at();
+      if (!insert_pictured && rod_motion.progress >= 0.5 * double(rod_motion.q.size())) {
+        snapshot("insert");
+        insert_pictured = true;
+      }
+    }
+  }
+  res.sim_time = frame.time;
+  res.contacts = world.cloth().contact_count();
+  res.drag = world.drag();
+  if (phase == DressingPhase::Done) {
+    const auto truth = world.ground_truth();
+    const auto verdict = sim::judge_dressing(
+        world.tip_path(), truth.openings[std::size_t(entry)].loop_table,
+        truth.openings[std::size_t(target)].loop_table, res.drag, opt.drag_bound);
+    res.success = verdict.success;
+    res.failure = verdict.failure;
+    res.entry_linking = verdict.entry.linking;
+    res.target_linking = verdict.target.linking;
+  } else if (res.failure.empty()) {
+    res.failure = std::string("timeout in phase ") + robot::dressing_phase_name(phase);
+  }
+  return res;
+}
+
+}  // namespace abcm::cli

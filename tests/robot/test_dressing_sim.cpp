@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Closed-loop dressing in the simulation: the ground-truth success test (linking of the rod
+// tip's path with the true loops), the rod as a capsule in the cloth solver, the gripper
+// grasping the particles between its fingers, and whole trials (dress_trial.hpp).
+#include <abcm/sim/dressing_world.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "../../examples/cli/dress_trial.hpp"
+
+using abcm::Index;
+using abcm::Points3;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A loop of radius r about centre c in the plane x = c.x (normal +x by the right hand).
+Points3<double> ring(const Eigen::Vector3d& c, double r, int n = 24) {
+  Points3<double> p(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * kPi * k / n;
+    p.col(k) = c + r * Eigen::Vector3d(0, std::cos(t), std::sin(t));
+  }
+  return p;
+}
+
+/// A straight path along x at height z and lateral offset y, from x0 to x1.
+Points3<double> line_path(double x0, double x1, double y, double z, int n = 30) {
+  Points3<double> p(3, n);
+  for (int k = 0; k < n; ++k)
+    p.col(k) = Eigen::Vector3d(x0 + (x1 - x0) * k / (n - 1), y, z);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a rod tip path through a loop links it, one beside it does not", "[robot]") {
+  const auto loop = ring(Eigen::Vector3d(0.5, 0, 0.2), 0.1);
+  const auto through = abcm::sim::loop_passage(line_path(0, 1, 0.02, 0.21), loop);
+  CHECK(std::abs(through.linking) == 1);
+  CHECK(through.residual < 1e-3);
+  CHECK(through.crossings == through.linking);
+  CHECK(through.passes());
+  CHECK(through.first_crossing == Approx(0.5).margin(1e-9));
+  const auto beside = abcm::sim::loop_passage(line_path(0, 1, 0.25, 0.2), loop);
+  CHECK(beside.linking == 0);
+  CHECK(beside.crossings == 0);
+  CHECK_FALSE(beside.passes());
+  // a path that stops inside the loop's plane region does not pass it
+  const auto short_path = abcm::sim::loop_passage(line_path(0, 0.4, 0, 0.2), loop);
+  CHECK_FALSE(short_path.passes());
+  // going in and back out again: no net passage
+  Points3<double> back(3, 60);
+  back << line_path(0, 1, 0, 0.2), line_path(1, 0, 0.05, 0.2);
+  CHECK(abcm::sim::loop_passage(back, loop).linking == 0);
+}
+
+TEST_CASE("the ground-truth verdict: entry, then target, and no dragging", "[robot]") {
+  const auto entry = ring(Eigen::Vector3d(0.3, 0, 0.2), 0.1);
+  const auto target = ring(Eigen::Vector3d(0.7, 0, 0.2), 0.06);
+  const auto path = line_path(0, 1, 0, 0.2);
+  const auto ok = abcm::sim::judge_dressing(path, entry, target, 0.01, 0.03);
+  CHECK(ok.success);
+  CHECK(ok.failure.empty());
+  const auto dragged = abcm::sim::judge_dressing(path, entry, target, 0.05, 0.03);
+  CHECK_FALSE(dragged.success);
+  CHECK(dragged.failure == "the rod dragged the garment");
+  const Points3<double> reversed = path.rowwise().reverse();
+  CHECK_FALSE(abcm::sim::judge_dressing(reversed, entry, target, 0.0, 0.03).success);
+  const auto missed = abcm::sim::judge_dressing(line_path(0, 1, 0.15, 0.2), entry, target, 0, 0.03);
+  CHECK_FALSE(missed.success);
+  CHECK(missed.failure == "the rod did not pass through the entry opening");
+}
+
+TEST_CASE("the rod is a capsule the cloth particles cannot enter; it pushes the garment",
+          "[robot]") {
+  abcm::sim::ScenarioOptions<double> so;
+  so.make_cloud = false;
+  abcm::sim::DressingWorld<double> world("pants", 4, so);
+  const double r = world.settings().rod_radius;
+  // the rod lies across the garment's middle, 2 mm above the table: it presses into the cloth
+  const Points3<double> x0 = world.cloth().positions();
+  const Eigen::Vector3d c = x0.rowwise().mean();
+  const Eigen::Vector3d axis(1, 0, 0);
+  Eigen::Vector3d tip = c + Eigen::Vector3d(0.2, 0, r + 0.002 - c.z());
+  world.begin_insertion();
+  world.set_rod(tip, axis);
+  world.advance();
+  CHECK(world.cloth().contact_count() > 0);
+  const abcm::sim::CapsuleCollider<double> cap = world.cloth().colliders().front();
+  const Points3<double>& x = world.cloth().positions();
+  double inside = 0;
+  for (Index i = 0; i < x.cols(); ++i) {
+    Eigen::Vector3d p = x.col(i);
+    inside = std::max(inside, double(cap.push_out(p)));
+  }
+  CHECK(inside < 1e-9);  // no particle ends a step inside the rod
+  CHECK(x.allFinite());
+  CHECK(x.row(2).minCoeff() > 0);
+  // sweeping the rod sideways over the table drags the garment along
+  for (int f = 0; f < 20; ++f) {
+    tip.y() += 0.005;
+    world.set_rod(tip, axis);
+    world.advance();
+  }
+  CHECK(world.drag() > 0.01);
+  CHECK(world.tip_path().cols() == 21);
+  // a rod far from the garment touches nothing
+  abcm::sim::DressingWorld<double> clear("pants", 4, so);
+  clear.begin_insertion();
+  clear.set_rod(Eigen::Vector3d(0, 0, 0.5), axis);
+  for (int f = 0; f < 5; ++f)
+    clear.advance();
+  CHECK(clear.cloth().contact_count() == 0);
+  CHECK(clear.drag() < 1e-6);
+}
+
+TEST_CASE("the gripper holds the top layer between its fingers; off the cloth it holds nothing",
+          "[robot]") {
+  abcm::sim::ScenarioOptions<double> so;
+  so.make_cloud = false;
+  abcm::sim::DressingWorld<double> world("pants", 2, so);
+  Eigen::Matrix3d down;
+  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  CHECK_FALSE(world.close_gripper(Eigen::Vector3d(0.6, 0.5, 0.005), down));
+  CHECK_FALSE(world.holding());
+  const Points3<double>& x = world.cloth().positions();
+  const Eigen::Vector3d c(x.row(0).mean(), x.row(1).mean(), 0.005);
+  REQUIRE(world.close_gripper(c, down));
+  const auto held = world.cloth().grasped();
+  REQUIRE(!held.empty());
+  for (Index i : held)  // the front panel only (rest height = thickness)
+    CHECK(x(2, i) > 0.003);
+  for (int f = 0; f < 15; ++f) {
+    world.move_gripper(c + Eigen::Vector3d(0, 0, 0.01 * (f + 1)), down);
+    world.advance();
+  }
+  CHECK(world.cloth().positions()(2, held.front()) > 0.1);
+  world.open_gripper();
+  CHECK_FALSE(world.holding());
+}
+
+TEST_CASE("a dressing trial: slip detected, grasp again from the cloth as it lies, success",
+          "[robot]") {
+  abcm::cli::DressTrialOptions t;
+  t.seed = 11;
+  t.slip = true;
+  t.slip_after = 0.6;
+  const auto r = abcm::cli::run_dress_trial(t);
+  INFO("failure: " << r.failure);
+  CHECK(r.slips == 1);
+  CHECK(r.slips_detected == 1);
+  REQUIRE(r.slip_detection_delay_s.size() == 1);
+  CHECK(r.slip_detection_delay_s[0] <= 0.5);
+  CHECK(r.grasps == 2);
+  CHECK(r.insert_true_s >= 0.45);
+  CHECK(r.success);
+  CHECK(std::abs(r.entry_linking) == 1);
+  CHECK(std::abs(r.target_linking) == 1);
+  CHECK(r.drag <= t.drag_bound);
+  CHECK(r.snapshots.size() == 4);
+}
