@@ -33,7 +33,7 @@ struct DressTrialOptions {
   double bend_compliance = 2e-4;   ///< cloth stiffness (ClothSettings::bend_compliance)
   double rod_radius = 0.025;       ///< m
   double rod_speed = 0.30;         ///< m/s along the path
-  double lift_height = 0.14;       ///< m above the grasp point
+  double lift_height = 0.18;       ///< m above the grasp point
   double lift_pull = 0.06;         ///< m into the garment while lifting
   double lift_speed = 0.10;        ///< m/s of the gripper
   double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
@@ -409,9 +409,10 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       const Vec3<double> end = rod_path.back().tip;
       for (int k = 1; k <= int(std::ceil(opt.exit_length / 0.01)); ++k)
         rod_path.push_back({Vec3<double>(end + 0.01 * k * a), a});
-      // the rod stays clear of the table
+      // the rod's lower side stays 1 mm above the table (its tapered tip slides between the
+      // layers of a garment lying flat)
       for (auto& w : rod_path)
-        w.tip.z() = std::max(w.tip.z(), opt.rod_radius + 0.008);
+        w.tip.z() = std::max(w.tip.z(), opt.rod_radius + 0.001);
       std::vector<robot::RodWaypoint<double>> wp;
       // from where the rod is to the approach point, then along the path
       const Vec3<double> now = arms.right.forward(q_right).translation();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -38,6 +39,11 @@ template <class Scalar>
 struct DressingWorldSettings {
   Scalar rod_radius = Scalar(0.025);  ///< the rod (a child's leg prosthesis), metres
   Scalar rod_length = Scalar(0.35);   ///< from the tip back to the hand holding it, metres
+  /// The rod's last `taper_length` metres taper like a ski, from `tip_radius` at the tip to
+  /// rod_radius, its lower side straight (so cloth in front of the tip rides up over it).
+  Scalar taper_length = Scalar(0.08);
+  Scalar tip_radius = Scalar(0.003);  ///< radius at the tip, metres
+  int taper_pieces = 8;               ///< capsules approximating the taper
   GripperSettings<Scalar> gripper;    ///< the grasping hand
   /// Render the gripper (with its forearm) and the rod into the sensor images (kLabelHand).
   bool render_robot = true;
@@ -115,15 +121,33 @@ class DressingWorld {
   /// The gripper position.
   const Vec3<Scalar>& gripper() const { return gripper_; }
 
-  /// @brief Puts the rod's tip at `tip` with unit `axis` (tip direction); the rod is the
-  /// capsule from the tip back by rod_length. While recording, the tip joins the tip path.
+  /// @brief Puts the rod's tip at `tip` with unit `axis` (tip direction). The rod is a
+  /// capsule of rod_radius along the axis from rod_length behind the tip to taper_length
+  /// behind it, then `taper_pieces` capsules whose radius shrinks to tip_radius at the tip
+  /// with their lower side on the line of the rod's lower side (the side facing down): a
+  /// tapered tip that slides between two layers of cloth lifts the upper one. The tip path
+  /// records the point on the axis at the tip. While recording, the tip joins the tip path.
   void set_rod(const Vec3<Scalar>& tip, const Vec3<Scalar>& axis) {
     rod_tip_ = tip;
     rod_axis_ = axis.normalized();
     rod_seen_ = true;
-    colliders_.resize(1);
-    colliders_[0] = {tip, Vec3<Scalar>(tip - settings_.rod_length * rod_axis_),
-                     settings_.rod_radius};
+    const Scalar R = settings_.rod_radius, Lt = settings_.taper_length;
+    const int k = std::max(0, settings_.taper_pieces);
+    Vec3<Scalar> up = Vec3<Scalar>::UnitZ() - rod_axis_ * rod_axis_.z();
+    up = up.norm() > Scalar(1e-6) ? Vec3<Scalar>(up.normalized())
+                                  : Vec3<Scalar>(rod_axis_.unitOrthogonal());
+    const Vec3<Scalar> bottom_tip = tip - R * up;  // the lower side's line at the tip
+    colliders_.resize(std::size_t(1 + k));
+    colliders_[0] = {Vec3<Scalar>(tip - (k > 0 ? Lt : Scalar(0)) * rod_axis_),
+                     Vec3<Scalar>(tip - settings_.rod_length * rod_axis_), R};
+    for (int i = 0; i < k; ++i) {
+      // piece i spans [s0, s1] behind the tip; radius at its front end s0
+      const Scalar s0 = Lt * Scalar(i) / Scalar(k), s1 = Lt * Scalar(i + 1) / Scalar(k);
+      const Scalar r = settings_.tip_radius + (R - settings_.tip_radius) * s0 / Lt;
+      const Vec3<Scalar> a = bottom_tip - s0 * rod_axis_ + r * up;
+      const Vec3<Scalar> b = bottom_tip - s1 * rod_axis_ + r * up;
+      colliders_[std::size_t(1 + i)] = {a, b, r};
+    }
     cloth_mut().set_colliders(colliders_);
     if (recording_) {
       tip_path_.conservativeResize(3, tip_path_.cols() + 1);
