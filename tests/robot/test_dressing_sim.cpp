@@ -77,17 +77,32 @@ TEST_CASE("the rod is a capsule the cloth particles cannot enter; it pushes the 
           "[robot]") {
   abcm::sim::ScenarioOptions<double> so;
   so.make_cloud = false;
-  abcm::sim::DressingWorld<double> world("pants", 4, so);
-  const double r = world.settings().rod_radius;
-  // the rod lies across the garment's middle, 2 mm above the table: it presses into the cloth
+  abcm::sim::DressingWorldSettings<double> ws;
+  ws.taper_pieces = 0;  // one capsule
+  abcm::sim::DressingWorld<double> world("pants", 4, so, ws), twin("pants", 4, so, ws);
+  Eigen::Matrix3d down;
+  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
   const Points3<double> x0 = world.cloth().positions();
-  const Eigen::Vector3d c = x0.rowwise().mean();
-  const Eigen::Vector3d axis(1, 0, 0);
-  Eigen::Vector3d tip = c + Eigen::Vector3d(0.2, 0, r + 0.002 - c.z());
+  const Eigen::Vector3d c(x0.row(0).mean(), x0.row(1).mean(), 0.005);
+  // both garments lifted 45 cm by the middle: the cloth hangs
+  for (auto* w : {&world, &twin}) {
+    REQUIRE(w->close_gripper(c, down));
+    for (int f = 1; f <= 45; ++f) {
+      w->move_gripper(c + Eigen::Vector3d(0, 0, 0.01 * f), down);
+      w->advance();
+    }
+  }
+  const double z = 0.5 * (c.z() + 0.45);  // half way up the hanging cloth
   world.begin_insertion();
-  world.set_rod(tip, axis);
-  world.advance();
+  twin.begin_insertion();
+  for (int f = 0; f < 30; ++f) {  // a rod along x sweeps towards +y into the hanging cloth
+    world.set_rod(Eigen::Vector3d(c.x() + 0.2, c.y() - 0.3 + 0.01 * f, z),
+                  Eigen::Vector3d::UnitX());
+    world.advance();
+    twin.advance();
+  }
   CHECK(world.cloth().contact_count() > 0);
+  CHECK(twin.cloth().contact_count() == 0);
   const abcm::sim::CapsuleCollider<double> cap = world.cloth().colliders().front();
   const Points3<double>& x = world.cloth().positions();
   double inside = 0;
@@ -97,23 +112,8 @@ TEST_CASE("the rod is a capsule the cloth particles cannot enter; it pushes the 
   }
   CHECK(inside < 1e-9);  // no particle ends a step inside the rod
   CHECK(x.allFinite());
-  CHECK(x.row(2).minCoeff() > 0);
-  // sweeping the rod sideways over the table drags the garment along
-  for (int f = 0; f < 20; ++f) {
-    tip.y() += 0.005;
-    world.set_rod(tip, axis);
-    world.advance();
-  }
-  CHECK(world.drag() > 0.01);
-  CHECK(world.tip_path().cols() == 21);
-  // a rod far from the garment touches nothing
-  abcm::sim::DressingWorld<double> clear("pants", 4, so);
-  clear.begin_insertion();
-  clear.set_rod(Eigen::Vector3d(0, 0, 0.5), axis);
-  for (int f = 0; f < 5; ++f)
-    clear.advance();
-  CHECK(clear.cloth().contact_count() == 0);
-  CHECK(clear.drag() < 1e-6);
+  CHECK(world.drag() > twin.drag() + 0.01);  // the rod pushed the garment along
+  CHECK(world.tip_path().cols() == 30);
 }
 
 TEST_CASE("the gripper holds the top layer between its fingers; off the cloth it holds nothing",
@@ -144,9 +144,10 @@ TEST_CASE("the gripper holds the top layer between its fingers; off the cloth it
 // The whole trial as far as it works today: the slip is detected, the robot grasps the cloth
 // again as it lies, lifts, and the rod goes through the true waist. (It does not yet go
 // through the leg: docs/robot.md, so success is not asserted.)
-TEST_CASE("a dressing trial: slip detected, grasp again from the cloth as it lies, rod through "
-          "the waist",
-          "[robot]") {
+TEST_CASE(
+    "a dressing trial: slip detected, grasp again from the cloth as it lies, rod through "
+    "the waist",
+    "[robot]") {
   abcm::cli::DressTrialOptions t;
   t.seed = 3;
   t.slip = true;
