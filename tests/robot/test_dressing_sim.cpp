@@ -68,7 +68,8 @@ TEST_CASE("the ground-truth verdict: entry, then target, and no dragging", "[rob
   CHECK(dragged.failure == "the rod dragged the garment");
   const Points3<double> reversed = path.rowwise().reverse();
   CHECK_FALSE(abcm::sim::judge_dressing(reversed, entry, target, 0.0, 0.03).success);
-  const auto missed = abcm::sim::judge_dressing(line_path(0, 1, 0.15, 0.2), entry, target, 0, 0.03);
+  const auto missed =
+      abcm::sim::judge_dressing(line_path(0, 1, 0.15, 0.2), entry, target, 0.0, 0.03);
   CHECK_FALSE(missed.success);
   CHECK(missed.failure == "the rod did not pass through the entry opening");
 }
