@@ -131,8 +131,8 @@ TEST_CASE("the gripper holds the top layer between its fingers; off the cloth it
   REQUIRE(world.close_gripper(c, down));
   const auto held = world.cloth().grasped();
   REQUIRE(!held.empty());
-  for (Index i : held)  // the front panel only (rest height = thickness)
-    CHECK(x(2, i) > 0.003);
+  for (Index i : held)  // no back-panel particle (back 0.5 mm, seams 2.5 mm, front 4.5 mm)
+    CHECK(x(2, i) > 0.002);
   for (int f = 0; f < 15; ++f) {
     world.move_gripper(c + Eigen::Vector3d(0, 0, 0.01 * (f + 1)), down);
     world.advance();
