@@ -135,10 +135,10 @@ case "$cmd" in
       track --clouds "$work/clouds" --model "$work/dir.json" --out "$out.json"
     ;;
   dress)
-    expect 2 "--frames must be >= 1" --no-output "$out/dress.json" -- \
-      dress --frames 0 --out "$out"
-    expect 2 "--frames: 'many' is not an integer" -- dress --frames many
-    expect 2 "unknown option" -- dress --garment pants
+    expect 2 "--trials must be >= 1" --no-output "$out/trials.json" -- \
+      dress --trials 0 --out "$out"
+    expect 2 "--trials: 'many' is not an integer" -- dress --trials many
+    expect 2 "unknown option" -- dress --frames 10
     ;;
   demo)
     expect 2 "--frames must be >= 1" --no-output "$out/metrics.json" -- demo --frames 0 --out "$out"
