@@ -7,6 +7,11 @@
 /// the cloth solver) along the perceived dressing path; a slip sends the robot back to grasp.
 /// Success: the rod tip's path links the true entry loop and then the true target loop, and
 /// the garment was not dragged.
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC 12 reports a moved-from std::variant inside io::Json as maybe uninitialized when
+// trial_json() is inlined (a known false positive of -Wmaybe-uninitialized with variants)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <abcm/io/svg.hpp>
 #include <chrono>
 #include <cstdio>
@@ -174,26 +179,28 @@ abcm::io::Json trial_json(const abcm::cli::DressTrialOptions& t,
   Json delays = Json::array();
   for (double d : r.slip_detection_delay_s)
     delays.push_back(d);
-  auto number_or_null = [](double v) { return v == v ? Json(v) : Json(); };
-  return Json::object({{"seed", double(t.seed)},
-                       {"garment", t.category},
-                       {"size", t.size},
-                       {"perception", t.oracle ? "oracle" : "tracked"},
-                       {"bend_compliance", t.bend_compliance},
-                       {"success", r.success},
-                       {"failure", r.failure.empty() ? Json() : Json(r.failure)},
-                       {"grasps", r.grasps},
-                       {"empty_grasps", r.empty_grasps},
-                       {"slips", r.slips},
-                       {"slips_detected", r.slips_detected},
-                       {"slip_detection_delay_s", delays},
-                       {"insert_true_s", number_or_null(r.insert_true_s)},
-                       {"insert_model_s", number_or_null(r.insert_model_s)},
-                       {"contacts", double(r.contacts)},
-                       {"drag_m", r.drag},
-                       {"entry_linking", double(r.entry_linking)},
-                       {"target_linking", double(r.target_linking)},
-                       {"sim_time_s", r.sim_time}});
+  Json j = Json::object();
+  j.set("seed", double(t.seed));
+  j.set("garment", t.category);
+  j.set("size", t.size);
+  j.set("perception", std::string(t.oracle ? "oracle" : "tracked"));
+  j.set("bend_compliance", t.bend_compliance);
+  j.set("success", r.success);
+  j.set("failure", r.failure.empty() ? Json() : Json(r.failure));
+  j.set("grasps", r.grasps);
+  j.set("empty_grasps", r.empty_grasps);
+  j.set("slips", r.slips);
+  j.set("slips_detected", r.slips_detected);
+  j.set("slip_detection_delay_s", delays);
+  // NaN (no insertion) is written as null
+  j.set("insert_true_s", r.insert_true_s == r.insert_true_s ? Json(r.insert_true_s) : Json());
+  j.set("insert_model_s", r.insert_model_s == r.insert_model_s ? Json(r.insert_model_s) : Json());
+  j.set("contacts", double(r.contacts));
+  j.set("drag_m", r.drag);
+  j.set("entry_linking", double(r.entry_linking));
+  j.set("target_linking", double(r.target_linking));
+  j.set("sim_time_s", r.sim_time);
+  return j;
 }
 
 int run_dress(const std::vector<std::string>& args) {

@@ -352,6 +352,7 @@ inline void follow_known_grasp(Garment<double>& garment, const sim::FrameTruth<d
   if (truth.grasped && !garment.holds(0)) garment.grasp_near(0, truth.hand, pose, settings);
   if (!truth.grasped && garment.holds(0)) garment.release(0);
   if (garment.holds(0)) garment.set_grasp_pose(0, pose);
+}
 
 /// @brief The metrics of one opening in one frame: boundary error (perception::boundary_error,
 /// mm), S of model and truth (Eq. 26), writhe, what the tracker did (`d`) and the edge
