@@ -16,6 +16,8 @@ set(ABCM_PKGCONFIG_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY share/abcm/ DESTINATION ${CMAKE_INSTALL_DATADIR}/abcm)
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/abcm/init)
 # The generated data-directory header, written with the prefix the files are installed to
 # (`cmake --install --prefix`, CPack's /usr), not the one configured.
 install(CODE "
@@ -58,7 +60,11 @@ set(ABCM_PC_REQUIRES_io "abcm zlib")
 set(ABCM_PC_REQUIRES_sim "abcm-io")
 set(ABCM_PC_REQUIRES_perception "abcm")
 set(ABCM_PC_FLAGS_perception "-pthread")
-set(ABCM_PC_REQUIRES_init "abcm")
+if(ABCM_INIT_OPENCV)  # built with GrabCut
+  set(ABCM_PC_REQUIRES_init "abcm opencv4")
+else()
+  set(ABCM_PC_REQUIRES_init "abcm")
+endif()
 set(ABCM_PC_REQUIRES_robot "abcm-perception")
 set(ABCM_PC_REQUIRES_opencv "abcm opencv4")
 set(ABCM_PC_REQUIRES_pcl "abcm pcl_common")

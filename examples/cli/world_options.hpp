@@ -37,13 +37,14 @@ inline void declare_world_options(ArgParser& p, TrackOptions& opt) {
 }
 
 /// @brief Checks the world options (size, camera, background, resolution).
-/// @throws std::invalid_argument naming the bad option.
+/// @throws UsageError naming the bad option.
 inline void check_world_options(const TrackOptions& opt) {
-  if (opt.size != "child" && opt.size != "adult")
-    throw std::invalid_argument("--size must be child or adult");
-  if (!(opt.resolution > 0.002 && opt.resolution < 0.2))
-    throw std::invalid_argument("--resolution must be in (0.002, 0.2) m");
-  if (opt.slip_frame < 1) throw std::invalid_argument("--slip-frame must be >= 1");
+  require_one_of("--garment", opt.category, sim::garment_categories());
+  require_one_of("--scenario", opt.scenario, sim::scenario_names());
+  require_one_of("--size", opt.size, {"child", "adult"});
+  require(opt.resolution > 0.002 && opt.resolution < 0.2,
+          "--resolution must be in (0.002, 0.2) m");
+  require(opt.slip_frame >= 1, "--slip-frame must be >= 1");
   scenario_options(opt);  // camera and background
 }
 

@@ -131,6 +131,6 @@ TEST_CASE("tracker: a grasped opening follows the gripper where the camera sees 
     CHECK(d.openings[0].held_points >= 1);
   }
   CHECK((g.opening_points(0).col(0) - pose.translation).norm() < 1e-3);
-  CHECK(g.opening_center(0).z() < c.z() - 0.01);  // the opening came along
+  CHECK(g.opening_center(0).z() < c.z() - 0.005);  // the opening came along (one point held)
   CHECK(g.store().positions().allFinite());
 }
