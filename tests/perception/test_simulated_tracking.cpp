@@ -58,7 +58,7 @@ TEST_CASE("simulated tracking: the dressing lift opens the waist and the model f
   check_tracked("dress", 90, 8.0, 0.08);
 }
 
-TEST_CASE("simulated tracking: lift keeps the legs; the lifted waist is the known miss",
+TEST_CASE("simulated tracking: lift keeps the legs, the lifted waist is the known miss",
           "[perception][simulated]") {
   abcm::cli::TrackSummary s;
   const auto s_error = run("lift", 120, 1, s);
