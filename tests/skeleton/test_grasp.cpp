@@ -73,19 +73,31 @@ TEST_CASE("a grasp beside the rim tethers the nearest rim point; one off the gar
   auto g = abcm::make_garment<double>(GarmentCategory::Pants);
   const Index first = g.entry().component.first;
   const Vec3<double> rim = g.store().positions().col(first);
-  const Vec3<double> inside = rim + Vec3<double>(0.0, 0.0, 0.04);  // 4 cm from the rim
+  // 4 cm beyond the rim, radially out from the opening's centre: rim point `first` is nearest
+  const Vec3<double> out = (rim - g.opening_center(g.entry_index())).normalized();
+  const Vec3<double> inside = rim + 0.04 * out;
   abcm::GraspSettings<double> s;
   const auto held = g.grasp_near(1, inside, pose(0.0, inside), s);
   REQUIRE(held.size() == 1);
-  CHECK(held[0] == first);
-  // the gripper rises 20 cm: the tethered point comes within its 4 cm of the tool point
+  // the tethered point is the boundary point nearest to the tool point
+  Index nearest = -1;
+  double best = 1e9;
+  for (const auto& o : g.openings())
+    for (Index i = o.component.first; i < o.component.first + o.component.count; ++i)
+      if ((g.store().positions().col(i) - inside).norm() < best) {
+        best = (g.store().positions().col(i) - inside).norm();
+        nearest = i;
+      }
+  CHECK(held[0] == nearest);
+  CHECK(best <= 0.04 + 1e-9);
+  // the gripper rises 20 cm: the tethered point comes within its distance of the tool point
   const Vec3<double> up = inside + Vec3<double>(0.0, 0.0, 0.2);
   g.set_grasp_pose(1, pose(0.0, up));
   abcm::SolverSettings<double> ss;
   ss.iterations = 30;
   for (int f = 0; f < 10; ++f)
     g.solve(ss);
-  CHECK((g.store().positions().col(first) - up).norm() <= 0.04 + 2e-3);
+  CHECK((g.store().positions().col(held[0]) - up).norm() <= best + 2e-3);
 
   const Vec3<double> far(5.0, 5.0, 5.0);
   CHECK(g.grasp_near(2, far, pose(0.0, far), s).empty());
