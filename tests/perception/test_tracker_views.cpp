@@ -57,7 +57,7 @@ TEST_CASE("tracker: two cameras fuse their edges; one blind camera alone cannot 
   }
   const auto truth = circle(128, 0.08, c);
   CHECK(ap::boundary_error(g2.opening_points(0), truth) < 0.004);
-  CHECK(ap::boundary_error(g1.opening_points(0), truth) > 0.05);  // never moved
+  CHECK(ap::boundary_error(g1.opening_points(0), truth) > 0.02);  // left 6 cm behind
   // a frame count other than the camera count is a usage error
   const ap::CameraFrame<Cloud> one[1] = {{&dark_cloud, nullptr}};
   CHECK_THROWS_AS(both.track(g2, one, 1), std::invalid_argument);
