@@ -131,8 +131,8 @@ int run_init(const std::vector<std::string>& args) {
                                               {"skeleton", skeleton}});
   if (!debug_path.empty()) {
     abcm::io::Image8 overlay = image;
-    overlay.data =
-        abcm::init::draw_debug_overlay(W, H, image.data, init.mask, init.polygon, r, prior, to_pixel);
+    overlay.data = abcm::init::draw_debug_overlay(W, H, image.data, init.mask, init.polygon, r,
+                                                  prior, to_pixel);
     abcm::io::write_png(debug_path, overlay);
     std::printf("wrote %s\n", debug_path.c_str());
   }

@@ -210,7 +210,6 @@ inline perception::TrackerSettings<double> tracker_settings(const sim::Camera<do
   return s;
 }
 
-
 /// The foreign-object mask of a simulated frame: its hand and arm pixels (what a robot
 /// knows from its own kinematics, or a skin-colour segmentation).
 inline void hand_mask(const sim::Frame<double>& frame, std::vector<std::uint8_t>& mask) {

@@ -42,8 +42,7 @@ inline void check_world_options(const TrackOptions& opt) {
   require_one_of("--garment", opt.category, sim::garment_categories());
   require_one_of("--scenario", opt.scenario, sim::scenario_names());
   require_one_of("--size", opt.size, {"child", "adult"});
-  require(opt.resolution > 0.002 && opt.resolution < 0.2,
-          "--resolution must be in (0.002, 0.2) m");
+  require(opt.resolution > 0.002 && opt.resolution < 0.2, "--resolution must be in (0.002, 0.2) m");
   require(opt.slip_frame >= 1, "--slip-frame must be >= 1");
   scenario_options(opt);  // camera and background
 }

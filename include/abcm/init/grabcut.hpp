@@ -2,8 +2,8 @@
 /// @file grabcut.hpp
 /// @brief GrabCut refinement of a garment mask (Sec. VI, step 1) through OpenCV's
 /// cv::grabCut. Compiled in when abcm is built with OpenCV (the abcm::init target then defines
-/// ABCM_HAS_OPENCV 1 in the generated <abcm/init/opencv_config.hpp> and links opencv_core and opencv_imgproc); without it
-/// grabcut_available() is false and grabcut_refine() throws.
+/// ABCM_HAS_OPENCV 1 in the generated <abcm/init/opencv_config.hpp> and links opencv_core and
+/// opencv_imgproc); without it grabcut_available() is false and grabcut_refine() throws.
 ///
 /// The seeds follow the paper: the pre-segmentation (height above the table, refined by the
 /// colour models of segmentation.hpp) labels "probably foreground" and "probably background";

@@ -584,7 +584,8 @@ class Tracker {
   int free_space_step(std::size_t c, Eigen::MatrixBase<DP>& P, const Cloud& cloud,
                       const int* edge_counts) const {
     const auto& K = cameras_[c].intrinsics;
-    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)), r = settings_.free_space_window;
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)),
+              r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;

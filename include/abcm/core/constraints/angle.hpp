@@ -24,11 +24,11 @@ Scalar smoothness_angle(Index n, Scalar k_s) {
 /// \f$ \hat a = (p_1 - p_2)/|p_1 - p_2| \f$, \f$ \hat b = (p_3 - p_2)/|p_3 - p_2| \f$.
 ///
 /// The gradient is Eq. (6)-(8) with the corrected derivative of arccos,
-/// \f$ -1/\sqrt{1 - (\hat a^T \hat b)^2} \f$ (docs/equations.md); with \f$ \theta \f$ the internal angle,
-/// \f$ \nabla_{p_1} C_2 = -(\hat b - \cos\theta\, \hat a)/(|a| \sin\theta) \f$ and
-/// \f$ \nabla_{p_3} C_2 = -(\hat a - \cos\theta\, \hat b)/(|b| \sin\theta) \f$,
-/// \f$ \nabla_{p_2} C_2 = -\nabla_{p_1} C_2 - \nabla_{p_3} C_2 \f$. The angle itself is evaluated
-/// as `atan2(|a x b|, a . b)`, which is accurate near 0 and pi.
+/// \f$ -1/\sqrt{1 - (\hat a^T \hat b)^2} \f$ (docs/equations.md); with \f$ \theta \f$ the internal
+/// angle, \f$ \nabla_{p_1} C_2 = -(\hat b - \cos\theta\, \hat a)/(|a| \sin\theta) \f$ and \f$
+/// \nabla_{p_3} C_2 = -(\hat a - \cos\theta\, \hat b)/(|b| \sin\theta) \f$, \f$ \nabla_{p_2} C_2 =
+/// -\nabla_{p_1} C_2 - \nabla_{p_3} C_2 \f$. The angle itself is evaluated as `atan2(|a x b|, a .
+/// b)`, which is accurate near 0 and pi.
 ///
 /// Degenerate input, never NaN: a vertex coinciding with a neighbour counts as
 /// straight (C = pi - phi, zero gradient); a straight vertex (theta = pi) has a

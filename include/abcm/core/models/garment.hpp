@@ -234,10 +234,10 @@ class Garment {
       gs.slack = Other(g.settings.slack);
       gs.strength = Other(g.settings.strength);
       gs.carry_length = Other(g.settings.carry_length);
-      out.grasp_poses_.push_back({g.id,
-                                  {g.pose.rotation.template cast<Other>(),
-                                   g.pose.translation.template cast<Other>()},
-                                  gs});
+      out.grasp_poses_.push_back(
+          {g.id,
+           {g.pose.rotation.template cast<Other>(), g.pose.translation.template cast<Other>()},
+           gs});
     }
     return out;
   }
@@ -642,7 +642,7 @@ class Garment {
   Solver solver_;
   Points3<Scalar> reference_;           // positions after the last solve (for follow_openings())
   std::vector<GraspPose> grasp_poses_;  // the grasps made, with their last pose
-  Points3<Scalar> rest_;       // positions the constraints were built from (for cast())
+  Points3<Scalar> rest_;                // positions the constraints were built from (for cast())
   NonPenetration<Scalar> guard_;
   std::vector<UncoilingPolicy<Scalar>> uncoiling_;  // one per opening
 };
