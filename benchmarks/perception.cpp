@@ -98,8 +98,9 @@ void BM_ReverseIcp(benchmark::State& state) {
 BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
 
 // One tracker frame. Arg 0: the tracker of the paper as before (one camera, no mask, no
-// grasp, hidden points pulled like the others); 1: every part on (hand mask and its edges
-// skipped, visibility rule, the known grasp held); 2: the same with the second camera fused.
+// grasp, hidden points pulled like the others, no table support); 1: every part on (hand mask
+// and its edges skipped, visibility rule, the known grasp held and trusted, table support);
+// 2: the same with the second camera fused.
 void BM_TrackerFrame(benchmark::State& state) {
   auto& p = pants();
   using Cloud = ap::OrganizedCloud<double>;
@@ -109,7 +110,10 @@ void BM_TrackerFrame(benchmark::State& state) {
       Cloud::from_packed(p.second.cloud.xyz, p.second.cloud.width, p.second.cloud.height);
   const int mode = int(state.range(0));
   auto settings = abcm::cli::tracker_settings(p.scenario.camera());
-  if (mode == 0) settings.hidden_points_ignore_edges = false;
+  if (mode == 0) {
+    settings.hidden_points_ignore_edges = false;
+    settings.table_support = false;
+  }
   if (mode == 2) settings.more_cameras.push_back(abcm::cli::tracker_camera(p.scenario.camera(1)));
   ap::Tracker<double> tracker(settings);
   abcm::Garment<double> g = *p.garment;

@@ -131,7 +131,7 @@ int run_track(const std::vector<std::string>& args) {
   parser.value("--camera-json", ro.camera).value("--truth", ro.truth);
   parser.flag("--no-masks", ro.use_masks, false);
   parser.value("--cameras", opt.cameras).value("--grasp", opt.grasp);
-  parser.value("--grasp-carry", opt.grasp_carry);
+  parser.value("--grasp-carry", opt.grasp_settings.carry_length);
   if (!parser.parse(args)) return 0;
   try {
     abcm::cli::require(opt.points >= 3, "--points >= 3");
@@ -150,7 +150,7 @@ int run_track(const std::vector<std::string>& args) {
     abcm::cli::require(opt.cameras.empty() || !parser.given("--camera"),
                        "--camera or --cameras, not both");
     abcm::cli::require_one_of("--grasp", opt.grasp, {"known", "unknown"});
-    abcm::cli::require(opt.grasp_carry >= 0, "--grasp-carry >= 0");
+    abcm::cli::require(opt.grasp_settings.carry_length >= 0, "--grasp-carry >= 0");
     abcm::cli::check_world_options(opt);
     std::vector<abcm::cli::FrameMetrics> metrics;
     std::vector<std::string> names;

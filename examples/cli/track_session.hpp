@@ -61,9 +61,9 @@ struct TrackOptions {
   /// hand's pose each frame, as a robot's forward kinematics gives it: the model points at the
   /// grasp are held by a grasp constraint, Garment::grasp_near()).
   std::string grasp = "unknown";
-  /// With `grasp` "known": GraspSettings::carry_length (m; 0 = off), the cloth near the
-  /// fingers predicted to move with them (`--grasp-carry`).
-  double grasp_carry = 0.0;
+  /// With `grasp` "known": how the model is held (Garment::grasp_near(); `--grasp-carry`
+  /// sets its carry_length).
+  GraspSettings<double> grasp_settings;
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
   bool use_mask = true;
@@ -344,10 +344,8 @@ inline void inject_occluder(io::PointCloud<double>& cloud, std::vector<std::uint
 /// knows of its own gripper). Grasp 0 is made at the hand's grasp point when the hand takes
 /// hold, moved with the hand every frame, and released when the hand lets go.
 inline void follow_known_grasp(Garment<double>& garment, const sim::FrameTruth<double>& truth,
-                               double carry_length = 0.0) {
+                               const GraspSettings<double>& settings = {}) {
   const RigidMotion<double> pose{truth.hand_rotation, truth.hand};
-  GraspSettings<double> settings;
-  settings.carry_length = carry_length;
   if (truth.grasped && !garment.holds(0)) garment.grasp_near(0, truth.hand, pose, settings);
   if (!truth.grasped && garment.holds(0)) garment.release(0);
   if (garment.holds(0)) garment.set_grasp_pose(0, pose);
@@ -471,7 +469,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
   const bool grasp_known = opt.grasp == "known";
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
-    if (grasp_known) follow_known_grasp(garment, frame.truth, opt.grasp_carry);
+    if (grasp_known) follow_known_grasp(garment, frame.truth, opt.grasp_settings);
     const bool occl = occluded_frame(f, opt.occlusion);
     // the occluder covers the entry opening (the one the robot's arm would cross)
     std::size_t target = 0;

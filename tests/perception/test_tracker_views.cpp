@@ -134,3 +134,52 @@ TEST_CASE("tracker: a grasped opening follows the gripper where the camera sees 
   CHECK(g.opening_center(0).z() < c.z() - 0.005);  // the opening came along (one point held)
   CHECK(g.store().positions().allFinite());
 }
+
+TEST_CASE("tracker: nothing of the garment is left below the table (table support)",
+          "[perception][tracker][table]") {
+  // the camera looks down +z at a table 1.1 m away; the model was put 5 cm beyond it
+  const Xyz dark = nan_scene();
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(dark, 640, 480);
+  auto run = [&](bool support) {
+    auto g = rim_garment(0.08, Eigen::Vector3d(0.0, 0.0, 1.15));
+    ap::TrackerSettings<double> s;
+    s.edges.use_table = true;
+    s.edges.table.point = Eigen::Vector3d(0.0, 0.0, 1.1);
+    s.edges.table.normal = Eigen::Vector3d::UnitZ();  // either sign: up is toward the camera
+    s.table_support = support;
+    ap::Tracker<double> t(s);
+    t.track(g, cloud);
+    return g.store().positions();
+  };
+  const abcm::Points3<double> supported = run(true), unsupported = run(false);
+  CHECK(supported.row(2).maxCoeff() <= 1.1 + 1e-9);
+  CHECK(supported.row(2).minCoeff() > 1.09);  // moved onto the table, not beyond it
+  CHECK(unsupported.row(2).minCoeff() > 1.14);
+}
+
+TEST_CASE("tracker: near the fingers a held opening trusts its grasp over the edges",
+          "[perception][tracker][grasp]") {
+  // the rim the camera sees is 1 cm beside the model; a gripper holds model point 0 still
+  const Eigen::Vector3d c(0.0, 0.0, 1.0);
+  const Xyz xyz = rim_scene(c + Eigen::Vector3d(0.01, 0.0, 0.0));
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(xyz, 640, 480);
+  auto run = [&](double trust, ap::OpeningDiagnostics<double>& d) {
+    auto g = rim_garment(0.08, c);
+    const Eigen::Vector3d tool = g.opening_points(0).col(8);  // on the rim, at +y
+    REQUIRE(g.grasp_near(0, tool, {Eigen::Matrix3d::Identity(), tool}).size() == 1);
+    ap::TrackerSettings<double> s;
+    s.grasp_trust_length = trust;
+    ap::Tracker<double> t(s);
+    const abcm::Points3<double> before = g.opening_points(0);
+    d = t.track(g, cloud).openings[0];
+    return abcm::Points3<double>(g.opening_points(0) - before);
+  };
+  ap::OpeningDiagnostics<double> trusted, untrusted;
+  const abcm::Points3<double> near = run(0.05, trusted), far = run(0.0, untrusted);
+  CHECK_FALSE(trusted.icp_accepted);  // the grasp, not ICP, moves a held opening rigidly
+  CHECK(untrusted.icp_accepted);
+  // the neighbours of the held point stay; the far side (point 24, 16 cm away) follows the edges
+  CHECK(near.col(9).norm() < 0.5 * near.col(24).norm());
+  CHECK(near.col(24).norm() > 0.001);
+  CHECK(far.col(9).norm() > near.col(9).norm());
+}

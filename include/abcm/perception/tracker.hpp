@@ -110,6 +110,17 @@ struct TrackerSettings {
   /// the rim hides part of it (those points are Hidden, see `hidden_points_ignore_edges`)
   /// without stopping the tracking of the rest.
   Scalar occlusion_min_fraction = Scalar(0.75);
+  /// Grasp trust (not in the paper; 0 = off): an opening held by a grasp (Garment::grasp())
+  /// is moved rigidly by the gripper, so reverse ICP is skipped for it, and the Voronoi step
+  /// moves each of its points by only \f$ 1 - e^{-d^2 / (2 L^2)} \f$ of its pull, d the
+  /// point's distance to the nearest held point, L this length (m): near the fingers the
+  /// grasp and the constraints know better than edges that the hand hides or shares.
+  Scalar grasp_trust_length = Scalar(0.15);
+  /// Table support (not in the paper): after the solve, model points below the table plane of
+  /// camera 0 (its `edges.table`, when `edges.use_table`) are put back onto it. Nothing of the
+  /// garment is below the table; without it, edges pulling the top layer of a flat opening
+  /// down push its bottom layer through the table.
+  bool table_support = true;
   SolverSettings<Scalar> solver = [] {
     SolverSettings<Scalar> s;
     s.iterations = 10;
@@ -184,7 +195,7 @@ class Tracker {
         !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
         !(s.icp_min_improvement > Scalar(0)) || !(s.icp_max_rotation >= Scalar(0)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
-        !(s.free_space_margin >= Scalar(0)) ||
+        !(s.free_space_margin >= Scalar(0)) || !(s.grasp_trust_length >= Scalar(0)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
         s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
         s.foreign_edge_margin > 16 ||
@@ -430,11 +441,13 @@ class Tracker {
     const int m = gather_edges(P, k, frames);
     od.edge_points = m;
     bool voronoi_ran = false;
+    const bool trust_grasp = od.held_points > 0 && settings_.grasp_trust_length > Scalar(0);
     if (m >= settings_.min_edge_points) {
       const auto E = edge_buffer_.leftCols(m);
-      if (settings_.use_icp) register_rigidly(P, E, od);
+      if (settings_.use_icp && !trust_grasp) register_rigidly(P, E, od);
       if (settings_.use_voronoi) {
         od.voronoi_moved = voronoi(P, E, k);
+        if (trust_grasp) damp_near_grasp(garment, k, P);
         od.moved = od.moved || od.voronoi_moved > 0;
         voronoi_ran = true;
       }
@@ -519,15 +532,14 @@ class Tracker {
     od.moved = od.moved || accept;
   }
 
-  // The Voronoi step of opening k; Hidden points keep their place when
-  // `hidden_points_ignore_edges` (their regions' edges belong to the surface in front).
+  // The Voronoi step of opening k (backup_ keeps the points before it); Hidden points keep
+  // their place when `hidden_points_ignore_edges` (their regions' edges belong to the surface
+  // in front).
   template <class DP, class DE>
   int voronoi(Eigen::MatrixBase<DP>& P, const Eigen::MatrixBase<DE>& E, std::size_t k) {
     const bool keep_hidden = settings_.hidden_points_ignore_edges;
-    if (keep_hidden) {
-      if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
-      backup_.leftCols(P.cols()) = P;
-    }
+    if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
+    backup_.leftCols(P.cols()) = P;
     int moved = int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
     if (keep_hidden)
       for (Index i = 0; i < P.cols(); ++i)
@@ -539,9 +551,44 @@ class Tracker {
     return moved;
   }
 
-  // 4. constraint solve of the whole garment (openings, skeleton, attachments, grasps)
+  // Grasp trust: the Voronoi motion of opening k's points P (from backup_) scaled by
+  // 1 - exp(-d^2 / 2L^2), d the distance (before the step) to the nearest held point.
+  template <class DP>
+  void damp_near_grasp(const Garment<Scalar>& garment, std::size_t k, Eigen::MatrixBase<DP>& P) {
+    const Index first = garment.opening(Index(k)).component.first;
+    const Scalar L = settings_.grasp_trust_length;
+    for (Index i = 0; i < P.cols(); ++i) {
+      Scalar d2 = std::numeric_limits<Scalar>::infinity();
+      for (Index j = 0; j < P.cols(); ++j)
+        if (garment.is_held(first + j))
+          d2 = std::min(d2, (backup_.col(i) - backup_.col(j)).squaredNorm());
+      const Scalar keep = std::exp(-d2 / (Scalar(2) * L * L));
+      P.col(i) -= keep * (P.col(i) - backup_.col(i));
+    }
+  }
+
+  // Table support: every point of the garment below camera 0's table plane onto it.
+  void support_on_table(Garment<Scalar>& garment) const {
+    const auto& table = cameras_[0].edges.table;
+    if (!settings_.table_support || !cameras_[0].edges.use_table) return;
+    Vec3<Scalar> n = cameras_[0].rotation * table.normal;
+    const Scalar length = n.norm();
+    if (!(length > Scalar(0)) || !table.point.allFinite()) return;
+    n /= length;
+    const Vec3<Scalar> p0 = to_model(0, table.point);
+    if (n.dot(cameras_[0].translation - p0) < Scalar(0)) n = -n;  // up: toward the camera
+    auto& x = garment.store().positions();
+    for (Index i = 0; i < x.cols(); ++i) {
+      const Scalar h = n.dot(x.col(i) - p0);
+      if (h < Scalar(0)) x.col(i) -= h * n;
+    }
+  }
+
+  // 4. constraint solve of the whole garment (openings, skeleton, attachments, grasps), then
+  // the table support
   void solve(Garment<Scalar>& garment) {
     const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
+    support_on_table(garment);
     diag_.constraint_violation = stats.max_violation_after;
     for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
       const Vec3<Scalar> ctr = garment.opening_center(Index(k));
