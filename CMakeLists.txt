@@ -15,6 +15,8 @@ option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. lib
 option(ABCM_BUILD_FUZZERS "Build the libFuzzer targets of the readers (clang; fuzz/, docs/reliability.md)" OFF)
 option(ABCM_WITH_OPENCV "abcm::init: GrabCut segmentation through OpenCV when it is found" ON)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
+option(ABCM_BUILD_PYTHON "Build the Python module abcm (python/) when pybind11 is found"
+       ${ABCM_IS_TOP_LEVEL})
 
 if(ABCM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -93,6 +95,17 @@ file(WRITE ${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp.tmp
 configure_file(${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp.tmp
                ${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp COPYONLY)
 target_include_directories(abcm_init INTERFACE $<BUILD_INTERFACE:${ABCM_GENERATED_INCLUDE}>)
+
+# Python bindings (python/, docs/integration.md "Python"): a compiled module, installed with
+# its own install component and Debian package (python3-abcm), so it comes before packaging.
+set(ABCM_PYTHON OFF)
+if(ABCM_BUILD_PYTHON)
+  if(ABCM_BUILD_TESTS)
+    enable_testing()  # python/ adds its tests before tests/
+  endif()
+  include(abcmWarnings)
+  add_subdirectory(python)
+endif()
 
 include(abcmPackaging)
 

@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
+include_guard(GLOBAL)
 # abcm_set_warnings(<target>): the warning set abcm's own targets build with.
 function(abcm_set_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
