@@ -10,6 +10,9 @@
 # Everything installed is a header, data or a generated file: `cmake --install` and CPack need
 # no build of the tests and tools first.
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+# Install components: `dev` (headers, CMake package, pkg-config, templates; Debian package
+# abcm-dev) and, with the Python module, `python` (python/CMakeLists.txt; python3-abcm).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME dev)
 set(ABCM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/abcm)
 set(ABCM_PKGCONFIG_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 
@@ -82,19 +85,43 @@ foreach(module IN ITEMS abcm ${ABCM_COMPONENTS})
   install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/${ABCM_PC_NAME}.pc DESTINATION ${ABCM_PKGCONFIG_DIR})
 endforeach()
 
-# Debian package: `cpack -G DEB` in the build directory writes abcm-dev_<version>_all.deb.
-set(CPACK_PACKAGE_NAME abcm-dev)
+# Debian packages: `cpack -G DEB` in the build directory writes abcm-dev_<version>_all.deb (the
+# header-only library) and, when the Python module is built, python3-abcm_<version>_<arch>.deb
+# (the module for the Debian python3 it was built for; build it before running cpack).
+set(CPACK_PACKAGE_NAME abcm)
 set(CPACK_PACKAGE_VENDOR "abcm developers")
 set(CPACK_PACKAGE_CONTACT "abcm developers <abcm@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION} (header-only C++17 library)")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION libdevel)
-set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE all)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.3)")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "zlib1g-dev, pkg-config")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libopencv-dev, libpcl-dev")
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME abcm-dev)
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_DEV_PACKAGE_ARCHITECTURE all)
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libeigen3-dev (>= 3.3)")
+set(CPACK_DEBIAN_DEV_PACKAGE_RECOMMENDS "zlib1g-dev, pkg-config")
+set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS "libopencv-dev, libpcl-dev, python3-abcm")
+set(CPACK_COMPONENT_DEV_DESCRIPTION
+    "${PROJECT_DESCRIPTION} (header-only C++17 library)")
+set(CPACK_COMPONENTS_ALL dev)
+if(ABCM_PYTHON)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+  execute_process(COMMAND dpkg --print-architecture OUTPUT_VARIABLE _arch
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  math(EXPR _next_minor "${ABCM_PYTHON_VERSION_MINOR} + 1")
+  set(_py "${ABCM_PYTHON_VERSION_MAJOR}.${ABCM_PYTHON_VERSION_MINOR}")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-abcm)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE ${_arch})
+  # libstdc++ and libc through dpkg-shlibdeps; numpy is imported at run time
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+      "python3 (>= ${_py}), python3 (<< ${ABCM_PYTHON_VERSION_MAJOR}.${_next_minor}), python3-numpy")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SUGGESTS "python3-matplotlib")
+  set(CPACK_COMPONENT_PYTHON_DESCRIPTION
+      "${PROJECT_DESCRIPTION} (Python module abcm for python${_py})")
+endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_SOURCE_GENERATOR TGZ)
 set(CPACK_SOURCE_IGNORE_FILES "/build/;/\\\\.git/")

@@ -14,6 +14,8 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "abcm: Python module: ON (pybind11 ${pybind11_VERSION}, ${Python_EXECUTABLE})")
 set(ABCM_PYTHON ON PARENT_SCOPE)
+set(ABCM_PYTHON_VERSION_MAJOR ${Python_VERSION_MAJOR} PARENT_SCOPE)  # for the Debian package
+set(ABCM_PYTHON_VERSION_MINOR ${Python_VERSION_MINOR} PARENT_SCOPE)
 
 # <prefix>/lib/python3/dist-packages: where Debian's python3 looks for modules under /usr.
 set(ABCM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
@@ -42,10 +44,16 @@ endforeach()
 install(TARGETS abcm_python LIBRARY DESTINATION ${ABCM_PYTHON_INSTALL_DIR}/abcm
         COMPONENT python OPTIONAL)
 install(FILES ${_py} DESTINATION ${ABCM_PYTHON_INSTALL_DIR}/abcm COMPONENT python)
+# Not built yet: a warning for `cmake --install` (the headers need no build), an error for the
+# python component alone (CPack's python3-abcm package would lack its module).
 install(CODE "
   if(NOT EXISTS \"$<TARGET_FILE:abcm_python>\")
-    message(WARNING \"abcm: the Python module is not built and not installed; build it first: \"
-                    \"cmake --build ${PROJECT_BINARY_DIR} --target abcm_python\")
+    set(_abcm_level WARNING)
+    if(CMAKE_INSTALL_COMPONENT STREQUAL \"python\")
+      set(_abcm_level FATAL_ERROR)
+    endif()
+    message(\${_abcm_level} \"abcm: the Python module is not built, so not installed; build it \"
+            \"first: cmake --build ${PROJECT_BINARY_DIR} --target abcm_python\")
   endif()" COMPONENT python)
 
 # Tests (label python): pytest on the build tree's package, one CTest test per file.
