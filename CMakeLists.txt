@@ -45,10 +45,10 @@ target_include_directories(abcm INTERFACE
 target_compile_features(abcm INTERFACE cxx_std_17)
 target_link_libraries(abcm INTERFACE Eigen3::Eigen)
 
-# Components in dependency order. Adapters (opencv, pcl) are header-only bridges to third-party
+# Components in dependency order. Adapters (opencv, pcl, ros) are header-only bridges to third-party
 # types; their third-party targets are attached by the package configuration (and below for the
 # build tree) because the consumer may already have found them its own way.
-set(ABCM_COMPONENTS io sim perception init robot opencv pcl)
+set(ABCM_COMPONENTS io sim perception init robot opencv pcl ros)
 foreach(comp IN LISTS ABCM_COMPONENTS)
   add_library(abcm_${comp} INTERFACE)
   add_library(abcm::${comp} ALIAS abcm_${comp})
@@ -71,6 +71,7 @@ message(STATUS "abcm::init: GrabCut through OpenCV: ${ABCM_INIT_OPENCV}")
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
 target_link_libraries(abcm_opencv INTERFACE abcm abcm_perception abcm_init)
 target_link_libraries(abcm_pcl INTERFACE abcm abcm_perception)
+target_link_libraries(abcm_ros INTERFACE abcm abcm_perception abcm_init)
 
 # Shipped garment templates (share/abcm/templates). No compile definition leaks into consumers:
 # the path lives in a generated header, <abcm/sim/data_directory.hpp>, that points to the

@@ -48,15 +48,15 @@ py::array image_view(const Image& img, const py::handle& base) {
   return py::array_t<T>({H, W, C}, {W * C * s, C * s, s}, img.data.data(), base);
 }
 
-/// The options of `abcm sim` / `abcm track`'s world: the same values give the same world.
-cli::TrackOptions world(const std::string& category, const std::string& scenario,
-                        std::uint64_t seed, const std::string& size, const std::string& background,
-                        double resolution, bool noise, bool show_hand, const std::string& camera,
-                        bool crossing_arm, bool slip, int slip_frame) {
+/// A scenario with the world options of `abcm sim` / `abcm track` (cli::scenario_options()):
+/// the same values give the same world, frame by frame.
+std::unique_ptr<Scenario> make_scenario(const std::string& category, const std::string& scenario,
+                                        std::uint64_t seed, const std::string& size,
+                                        const std::string& background, double resolution,
+                                        bool noise, bool show_hand, const std::string& camera,
+                                        bool crossing_arm, bool slip, int slip_frame) {
+  if (!(resolution > 0)) throw py::value_error("resolution must be > 0 (metres)");
   cli::TrackOptions o;
-  o.category = category;
-  o.scenario = scenario;
-  o.seed = seed;
   o.size = size;
   o.background = background;
   o.resolution = resolution;
@@ -66,17 +66,6 @@ cli::TrackOptions world(const std::string& category, const std::string& scenario
   o.crossing_arm = crossing_arm;
   o.slip = slip;
   o.slip_frame = slip_frame;
-  if (!(resolution > 0)) throw py::value_error("resolution must be > 0 (metres)");
-  return o;
-}
-
-std::unique_ptr<Scenario> make_scenario(const std::string& category, const std::string& scenario,
-                                        std::uint64_t seed, const std::string& size,
-                                        const std::string& background, double resolution,
-                                        bool noise, bool show_hand, const std::string& camera,
-                                        bool crossing_arm, bool slip, int slip_frame) {
-  const cli::TrackOptions o = world(category, scenario, seed, size, background, resolution, noise,
-                                    show_hand, camera, crossing_arm, slip, slip_frame);
   sim::ScenarioOptions<double> so = cli::scenario_options(o);
   so.template_dir = template_dir();
   return std::make_unique<Scenario>(category, scenario, seed, so);
