@@ -103,6 +103,9 @@ endif()
 if(TARGET PkgConfig::ABCM_PCL_COMMON)
   abcm_consumer_test(pcl abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix} -DABCM_CONSUMER_ADAPTER=pcl)
 endif()
+if(TARGET PkgConfig::ABCM_SENSOR_MSGS)
+  abcm_consumer_test(ros abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix} -DABCM_CONSUMER_ADAPTER=ros)
+endif()
 
 # pkg-config: the same consumer compiled by hand from the installed .pc files.
 find_program(ABCM_PKG_CONFIG pkg-config)

@@ -6,11 +6,11 @@
 #   -DABCM_CONSUMER_CORE_ONLY=ON  asks for the Eigen-only core and checks that it needs nothing
 #                                 else (run with -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON: as on a
 #                                 machine without zlib's development files).
-#   -DABCM_CONSUMER_ADAPTER=opencv|pcl  builds the consumer of that adapter instead.
+#   -DABCM_CONSUMER_ADAPTER=opencv|pcl|ros  builds the consumer of that adapter instead.
 cmake_minimum_required(VERSION 3.16)
 project(abcm_consumer LANGUAGES CXX)
 option(ABCM_CONSUMER_CORE_ONLY "Only the core: abcm::abcm" OFF)
-set(ABCM_CONSUMER_ADAPTER "" CACHE STRING "opencv or pcl: the adapter consumer")
+set(ABCM_CONSUMER_ADAPTER "" CACHE STRING "opencv, pcl or ros: the adapter consumer")
 
 if(ABCM_CONSUMER_ADAPTER)
   find_package(abcm 0.1 REQUIRED COMPONENTS ${ABCM_CONSUMER_ADAPTER})
