@@ -15,6 +15,8 @@ option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. lib
 option(ABCM_BUILD_FUZZERS "Build the libFuzzer targets of the readers (clang; fuzz/, docs/reliability.md)" OFF)
 option(ABCM_WITH_OPENCV "abcm::init: GrabCut segmentation through OpenCV when it is found" ON)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
+option(ABCM_BUILD_PYTHON "Build the Python module abcm (python/) when pybind11 is found"
+       ${ABCM_IS_TOP_LEVEL})
 
 if(ABCM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -43,10 +45,10 @@ target_include_directories(abcm INTERFACE
 target_compile_features(abcm INTERFACE cxx_std_17)
 target_link_libraries(abcm INTERFACE Eigen3::Eigen)
 
-# Components in dependency order. Adapters (opencv, pcl) are header-only bridges to third-party
+# Components in dependency order. Adapters (opencv, pcl, ros) are header-only bridges to third-party
 # types; their third-party targets are attached by the package configuration (and below for the
 # build tree) because the consumer may already have found them its own way.
-set(ABCM_COMPONENTS io sim perception init robot opencv pcl)
+set(ABCM_COMPONENTS io sim perception init robot opencv pcl ros)
 foreach(comp IN LISTS ABCM_COMPONENTS)
   add_library(abcm_${comp} INTERFACE)
   add_library(abcm::${comp} ALIAS abcm_${comp})
@@ -69,6 +71,7 @@ message(STATUS "abcm::init: GrabCut through OpenCV: ${ABCM_INIT_OPENCV}")
 target_link_libraries(abcm_robot INTERFACE abcm abcm_perception)
 target_link_libraries(abcm_opencv INTERFACE abcm abcm_perception abcm_init)
 target_link_libraries(abcm_pcl INTERFACE abcm abcm_perception)
+target_link_libraries(abcm_ros INTERFACE abcm abcm_perception abcm_init)
 
 # Shipped garment templates (share/abcm/templates). No compile definition leaks into consumers:
 # the path lives in a generated header, <abcm/sim/data_directory.hpp>, that points to the
@@ -93,6 +96,17 @@ file(WRITE ${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp.tmp
 configure_file(${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp.tmp
                ${ABCM_GENERATED_INCLUDE}/abcm/init/opencv_config.hpp COPYONLY)
 target_include_directories(abcm_init INTERFACE $<BUILD_INTERFACE:${ABCM_GENERATED_INCLUDE}>)
+
+# Python bindings (python/, docs/integration.md "Python"): a compiled module, installed with
+# its own install component and Debian package (python3-abcm), so it comes before packaging.
+set(ABCM_PYTHON OFF)
+if(ABCM_BUILD_PYTHON)
+  if(ABCM_BUILD_TESTS)
+    enable_testing()  # python/ adds its tests before tests/
+  endif()
+  include(abcmWarnings)
+  add_subdirectory(python)
+endif()
 
 include(abcmPackaging)
 
