@@ -23,8 +23,8 @@ std::vector<abcm::init::GarmentPrior> priors() {
   return p;
 }
 
-abcm::init::PipelineSettings settings(bool grabcut) {
-  abcm::init::PipelineSettings s;
+abcm::init::RgbdInitSettings settings(bool grabcut) {
+  abcm::init::RgbdInitSettings s;
   s.method =
       grabcut ? abcm::init::SegmentationMethod::Auto : abcm::init::SegmentationMethod::ColourModels;
   return s;
@@ -45,11 +45,9 @@ void BM_InitPipeline(benchmark::State& state, bool rgbd, bool grabcut) {
     so.background = abcm::sim::Background::Multicolor;
     abcm::sim::Scenario<double> scene("sweater", "flat", 3, so);
     const auto frame = scene.render();
-    const auto heights = abcm::sim::heights_above_table(frame, scene.camera());
-    const auto view = abcm::init::table_view_from(scene.camera());
-    for (auto _ : state) {
-      const auto r = abcm::init::initialise_rgbd(int(frame.color.width), int(frame.color.height),
-                                                 heights, frame.color.data, view, p, s);
+    const auto rgbd = abcm::init::rgbd_frame_from(frame, scene.camera());
+    for (auto _ : state) {  // the table plane is fitted to the depth, as from a real camera
+      const auto r = abcm::init::initialise_rgbd(rgbd, p, s);
       benchmark::DoNotOptimize(r.result.prior);
     }
     return;
@@ -60,9 +58,12 @@ void BM_InitPipeline(benchmark::State& state, bool rgbd, bool grabcut) {
     return;
   }
   const auto image = abcm::io::read_png8(path, 3);
+  abcm::init::RgbdFrame<float> colour;
+  colour.width = int(image.width);
+  colour.height = int(image.height);
+  colour.colour = image.data.data();
   for (auto _ : state) {
-    const auto r =
-        abcm::init::initialise_colour(int(image.width), int(image.height), image.data, p, s);
+    const auto r = abcm::init::initialise_rgbd(colour, p, s);
     benchmark::DoNotOptimize(r.result.prior);
   }
 }

@@ -23,6 +23,7 @@ const char* kEvaluateUsage =
     "usage: abcm evaluate-init [--scenes-per-category N] [--seed S] [--out table.json]\n"
     "                          [--segmentation auto|colour-models] [--adult-view F]\n"
     "                          [--tolerance M] [--linearity X] [--candidate-ratio R]\n"
+    "                          [--debug-dir DIR]\n"
     "  Runs the initialisation (Sec. VI) on N random simulated flat scenes per category\n"
     "  (default 10; sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
     "  S + 1000 * category + scene (default S = 5000), and prints Table I (opening position,\n"
@@ -30,12 +31,16 @@ const char* kEvaluateUsage =
     "  on the table, per background) and the confusion matrix. Child garments are seen by the\n"
     "  default simulated Kinect (0.9 m above the table), adult ones from F times as far\n"
     "  (default 1.25) so that they fit in the image. --tolerance: Douglas-Peucker tolerance on\n"
-    "  the table (m, default 0.006); --linearity, --candidate-ratio: OpeningSearchSettings.\n";
+    "  the table (m, default 0.006); --linearity, --candidate-ratio: OpeningSearchSettings.\n"
+    "  --debug-dir: the debug overlay (as abcm init --debug-image) of every misclassified\n"
+    "  scene and every scene with an opening more than 50 mm off, as DIR/<scene>.png.\n";
 
 /// Table I errors of one background condition.
 struct Condition {
   abcm::init::RunningStats pos_px, pos_mm, len_px, len_mm, ori_img, ori_world, iou;
-  int scenes = 0, correct = 0, cut = 0;
+  /// the same on the openings whose true segment lies inside the image
+  abcm::init::RunningStats pos_mm_visible, len_mm_visible, ori_visible;
+  int scenes = 0, correct = 0, cut = 0, hidden = 0;
 };
 
 struct Worst {
@@ -56,6 +61,10 @@ abcm::io::Json stats_json(const Condition& c) {
   put("orientation_deg_image", c.ori_img);
   put("orientation_deg", c.ori_world);
   put("mask_iou", c.iou);
+  put("position_mm_visible", c.pos_mm_visible);
+  put("length_mm_visible", c.len_mm_visible);
+  put("orientation_deg_visible", c.ori_visible);
+  o.set("openings_outside_image", c.hidden);
   o.set("orientation_deg_mean", c.ori_world.mean());
   o.set("scenes", c.scenes);
   o.set("classified_correctly", c.correct);
@@ -67,15 +76,16 @@ abcm::io::Json stats_json(const Condition& c) {
 int run_evaluate_init(const std::vector<std::string>& args) {
   int per_category = 10;
   std::uint64_t seed = 5000;
-  std::string out_path, method = "auto";
+  std::string out_path, method = "auto", debug_dir;
   double adult_eye = 1.25;
-  abcm::init::PipelineSettings settings;
+  abcm::init::RgbdInitSettings settings;
   abcm::cli::ArgParser parser("abcm evaluate-init", kEvaluateUsage);
   parser.value("--scenes-per-category", per_category).value("--seed", seed);
   parser.value("--out", out_path).value("--segmentation", method).value("--adult-view", adult_eye);
-  parser.value("--tolerance", settings.tolerance_table)
-      .value("--linearity", settings.linearity_table)
-      .value("--candidate-ratio", settings.search.candidate_ratio);
+  parser.value("--debug-dir", debug_dir);
+  parser.value("--tolerance", settings.tolerance_metric)
+      .value("--linearity", settings.linearity_metric)
+      .value("--candidate-ratio", settings.openings.candidate_ratio);
   if (!parser.parse(args)) return 0;
   if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
   if (method == "colour-models")
@@ -113,13 +123,24 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       const auto frame = scene.render();
       const auto& cam = scene.camera();
       const int W = int(frame.color.width), H = int(frame.color.height);
-      const auto view = abcm::init::table_view_from(cam);
-      const auto heights = abcm::sim::heights_above_table(frame, cam);
+      settings.table = abcm::init::table_pose_from(cam);  // the known camera pose
       const std::string label =
           categories[ci] + "/" + so.size + "/" + cond_name[b] + " seed " + std::to_string(s);
-      abcm::init::PipelineResult r;
+      // the debug overlay of this scene (a misclassification or a gross opening error)
+      auto dump = [&](const abcm::init::RgbdInitialisation<double>& r) {
+        if (debug_dir.empty()) return;
+        abcm::io::Image8 overlay = frame.color;
+        overlay.data = abcm::init::draw_debug_overlay(
+            W, H, frame.color.data, r.mask, r.polygon, r.result, priors[std::size_t(r.result.prior)],
+            [&](const Eigen::Vector2d& q) { return r.to_pixel(q); });
+        const std::string path = debug_dir + "/" + categories[ci] + "_" + so.size + "_" +
+                                 cond_name[b] + "_" + std::to_string(s) + ".png";
+        abcm::io::write_png(path, overlay);
+        std::printf("  wrote %s\n", path.c_str());
+      };
+      abcm::init::RgbdInitialisation<double> r;
       try {
-        r = abcm::init::initialise_rgbd(W, H, heights, frame.color.data, view, priors, settings);
+        r = abcm::init::initialise_rgbd(abcm::init::rgbd_frame_from(frame, cam), priors, settings);
       } catch (const std::exception& e) {  // counted as a misclassification
         std::printf("  failed: %s: %s\n", label.c_str(), e.what());
         ++cond[b].scenes;
@@ -138,23 +159,27 @@ int run_evaluate_init(const std::vector<std::string>& args) {
           cut = cut || truth_mask.data[std::size_t(v) * std::size_t(W) + std::size_t(u)];
       Condition& c = cond[b];
       c.cut += cut ? 1 : 0;
-      c.iou.add(abcm::init::mask_iou(r.mask, truth_mask));
+      const double iou = abcm::init::mask_iou(r.mask, truth_mask);
+      c.iou.add(iou);
       ++c.scenes;
       const std::size_t pred = std::size_t(
           std::find(categories.begin(), categories.end(), r.result.category) - categories.begin());
       if (pred < C) ++confusion[ci][pred];
       if (pred != ci) {
-        std::printf("  misclassified: %s as %s\n", label.c_str(), r.result.category.c_str());
+        std::printf("  misclassified: %s as %s (mask IoU %.2f)\n", label.c_str(),
+                    r.result.category.c_str(), iou);
+        dump(r);
         continue;
       }
       ++c.correct;
+      double scene_worst = 0;
       for (std::size_t o = 0; o < r.result.openings.size(); ++o) {
         const auto& truth = frame.truth.openings[o];
         const Eigen::Vector2d ta = truth.image_segment[0], tb = truth.image_segment[1];
         const Eigen::Vector2d a = r.result.openings[o].a, b2 = r.result.openings[o].b;
-        const auto px = abcm::init::segment_error(view.to_pixel(a), view.to_pixel(b2), ta, tb);
+        const auto px = abcm::init::segment_error(r.to_pixel(a), r.to_pixel(b2), ta, tb);
         Eigen::Vector2d qa = Eigen::Vector2d::Zero(), qb = qa;
-        if (!view.to_table(ta, qa) || !view.to_table(tb, qb)) continue;
+        if (!r.to_polygon_frame(ta, qa) || !r.to_polygon_frame(tb, qb)) continue;
         const auto mm = abcm::init::segment_error(a, b2, qa, qb);
         c.pos_px.add(px.position);
         c.len_px.add(px.length);
@@ -162,8 +187,21 @@ int run_evaluate_init(const std::vector<std::string>& args) {
         c.pos_mm.add(1000 * mm.position);
         c.len_mm.add(1000 * mm.length);
         c.ori_world.add(mm.orientation * deg);
-        worst.push_back({1000 * mm.position, label + " " + truth.name});
+        const auto inside = [&](const Eigen::Vector2d& p) {
+          return p.x() >= 0 && p.y() >= 0 && p.x() <= W - 1 && p.y() <= H - 1;
+        };
+        if (inside(ta) && inside(tb)) {
+          c.pos_mm_visible.add(1000 * mm.position);
+          c.len_mm_visible.add(1000 * mm.length);
+          c.ori_visible.add(mm.orientation * deg);
+        } else {
+          ++c.hidden;
+        }
+        worst.push_back({1000 * mm.position, label + " " + truth.name +
+                                                 (inside(ta) && inside(tb) ? "" : " (outside)")});
+        scene_worst = std::max(scene_worst, 1000 * mm.position);
       }
+      if (scene_worst > 50) dump(r);
     }
 
   std::printf("segmentation: %s\n", segmentation_ran.c_str());
@@ -181,6 +219,13 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   row("orientation error, deg (image)", &Condition::ori_img);
   row("orientation error, deg (table)", &Condition::ori_world);
   row("mask IoU against the true mask", &Condition::iou);
+  std::printf("openings inside the image only:\n");
+  row("position error, mm (table)", &Condition::pos_mm_visible);
+  row("length error, mm (table)", &Condition::len_mm_visible);
+  row("orientation error, deg (table)", &Condition::ori_visible);
+  std::printf("openings (of correctly classified garments) outside the image: %d black, %d "
+              "multicolor\n",
+              cond[0].hidden, cond[1].hidden);
   std::printf("scenes with the garment touching the image border: %d black, %d multicolor\n",
               cond[0].cut, cond[1].cut);
   int total = 0, correct = 0;

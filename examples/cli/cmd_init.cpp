@@ -75,10 +75,8 @@ int run_init(const std::vector<std::string>& args) {
   const auto& r = init.result;
   const bool metric = init.metric;
   const auto& prior = priors[std::size_t(r.prior)];
-  auto to_pixel = [&](const Eigen::Vector2d& q) {
-    return init.to_pixel(q, frame.fx, frame.fy, frame.cx, frame.cy);
-  };
-  std::printf("category: %s\n", r.category.c_str());
+  auto to_pixel = [&](const Eigen::Vector2d& q) { return init.to_pixel(q); };
+  std::printf("segmentation: %s\ncategory: %s\n", init.segmentation.c_str(), r.category.c_str());
   abcm::io::Json scores = abcm::io::Json::object();
   for (std::size_t k = 0; k < priors.size(); ++k) {
     const std::string key =
@@ -125,6 +123,7 @@ int run_init(const std::vector<std::string>& args) {
     skeleton.set("branches_camera", b3);
   }
   const auto result = abcm::io::Json::object({{"category", r.category},
+                                              {"segmentation", init.segmentation},
                                               {"scores", scores},
                                               {"metric", metric},
                                               {"openings", openings},

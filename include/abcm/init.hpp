@@ -11,7 +11,6 @@
 #include "init/grabcut.hpp"
 #include "init/initialiser.hpp"
 #include "init/opening_search.hpp"
-#include "init/pipeline.hpp"
 #include "init/rgbd.hpp"
 #include "init/segmentation.hpp"
 #include "init/turning_function.hpp"

@@ -24,8 +24,8 @@ std::vector<abcm::init::GarmentPrior> all_priors() {
   return priors;
 }
 
-abcm::init::PipelineSettings with_method(abcm::init::SegmentationMethod m) {
-  abcm::init::PipelineSettings s;
+abcm::init::RgbdInitSettings with_method(abcm::init::SegmentationMethod m) {
+  abcm::init::RgbdInitSettings s;
   s.method = m;
   return s;
 }
@@ -125,11 +125,8 @@ TEST_CASE("pipeline on simulated RGB-D scenes: both segmentation paths", "[init]
       so.size = ci % 3 ? "child" : "adult";
       abcm::sim::Scenario<double> scene(cats[ci], "flat", 40 + ci, so);
       const auto frame = scene.render();
-      const auto view = abcm::init::table_view_from(scene.camera());
-      const auto r =
-          abcm::init::initialise_rgbd(int(frame.color.width), int(frame.color.height),
-                                      abcm::sim::heights_above_table(frame, scene.camera()),
-                                      frame.color.data, view, priors, with_method(method));
+      const auto r = abcm::init::initialise_rgbd(
+          abcm::init::rgbd_frame_from(frame, scene.camera()), priors, with_method(method));
       ran = r.segmentation;
       ++runs;
       abcm::init::Mask truth = r.mask;
@@ -142,8 +139,8 @@ TEST_CASE("pipeline on simulated RGB-D scenes: both segmentation paths", "[init]
       ++correct;
       for (std::size_t o = 0; o < r.result.openings.size(); ++o) {
         Eigen::Vector2d qa = Eigen::Vector2d::Zero(), qb = qa;
-        REQUIRE(view.to_table(frame.truth.openings[o].image_segment[0], qa));
-        REQUIRE(view.to_table(frame.truth.openings[o].image_segment[1], qb));
+        REQUIRE(r.to_polygon_frame(frame.truth.openings[o].image_segment[0], qa));
+        REQUIRE(r.to_polygon_frame(frame.truth.openings[o].image_segment[1], qb));
         pos_mm.add(1000 *
                    abcm::init::segment_error(r.result.openings[o].a, r.result.openings[o].b, qa, qb)
                        .position);
@@ -161,12 +158,11 @@ TEST_CASE("debug overlay draws region, openings and skeleton; bad sizes throw", 
   const auto priors = all_priors();
   abcm::sim::Scenario<double> scene("pants", "flat", 5);
   const auto frame = scene.render();
-  const auto view = abcm::init::table_view_from(scene.camera());
   const int W = int(frame.color.width), H = int(frame.color.height);
-  const auto r = abcm::init::initialise_rgbd(
-      W, H, abcm::sim::heights_above_table(frame, scene.camera()), frame.color.data, view, priors);
+  const auto r =
+      abcm::init::initialise_rgbd(abcm::init::rgbd_frame_from(frame, scene.camera()), priors);
   const auto& prior = priors[std::size_t(r.result.prior)];
-  auto to_px = [&](const Eigen::Vector2d& q) { return r.to_pixel(q, view); };
+  auto to_px = [&](const Eigen::Vector2d& q) { return r.to_pixel(q); };
   abcm::init::DebugOverlayStyle style;
   const auto img = abcm::init::draw_debug_overlay(W, H, frame.color.data, r.mask, r.polygon,
                                                   r.result, prior, to_px, style);
@@ -211,8 +207,12 @@ TEST_CASE("real CloPeMa pants through both segmentation paths", "[init][real]") 
   const auto human = abcm::init::polygon_mask(outline, W, H);
   const std::array<std::array<Index, 2>, 3> marked{{{0, 1}, {3, 4}, {5, 6}}};
   const auto priors = all_priors();
+  abcm::init::RgbdFrame<float> colour;  // colour only
+  colour.width = W;
+  colour.height = H;
+  colour.colour = image.data.data();
   for (const auto method : methods()) {
-    const auto r = abcm::init::initialise_colour(W, H, image.data, priors, with_method(method));
+    const auto r = abcm::init::initialise_rgbd(colour, priors, with_method(method));
     const double iou = abcm::init::mask_iou(r.mask, human);
     INFO(r.segmentation << ": classified as " << r.result.category << ", IoU " << iou);
     CHECK(iou > 0.85);
@@ -220,7 +220,7 @@ TEST_CASE("real CloPeMa pants through both segmentation paths", "[init][real]") 
     if (r.result.category != "pants") continue;
     abcm::init::RunningStats pos;
     for (const auto& o : r.result.openings) {
-      const Eigen::Vector2d a = r.to_pixel(o.a, {}), b = r.to_pixel(o.b, {});
+      const Eigen::Vector2d a = r.to_pixel(o.a), b = r.to_pixel(o.b);
       double best = 1e9;
       for (const auto& m : marked)
         best = std::min(

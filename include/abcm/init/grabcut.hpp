@@ -33,6 +33,10 @@ struct GrabCutSettings {
   int sure_radius = 6;      ///< pixels this deep inside the initial mask are sure foreground
   int band = 12;            ///< pixels this far outside the initial mask are sure background
   bool sure_height = true;  ///< RGB-D: pixels clearly above the table (2x threshold) are sure fg
+  /// RGB-D: pixels outside the initial mask whose height is below this fraction of the
+  /// threshold (clearly on the table) are sure background, so that GrabCut cannot grow the
+  /// garment into table regions of a similar colour
+  double table_fraction = 0.5;
 };
 
 /// True when abcm was built with OpenCV, so grabcut_refine() runs cv::grabCut.
@@ -41,8 +45,10 @@ constexpr bool grabcut_available() {
 }
 
 /// @brief Refines `initial` (the pre-segmentation) by GrabCut on the width*height*3 colour
-/// bytes `rgb`; with `heights` (RGB-D input), pixels inside the initial mask and higher than
-/// 2 `threshold` above the table are also sure foreground. The largest region is kept.
+/// bytes `rgb`; with `heights` (RGB-D input, best window-averaged by smooth_heights()),
+/// pixels inside the initial mask and higher than 2 `threshold` above the table are also
+/// sure foreground, and pixels outside it lower than `table_fraction` `threshold` sure
+/// background. The largest region is kept.
 /// @throws std::invalid_argument on size mismatches; std::logic_error without OpenCV.
 inline Mask grabcut_refine(const Mask& initial, const std::vector<std::uint8_t>& rgb,
                            const GrabCutSettings& s = {},
@@ -97,7 +103,10 @@ inline Mask grabcut_refine(const Mask& initial, const std::vector<std::uint8_t>&
         l = (heights && s.sure_height && (*heights)[p] > 2 * threshold) ? cv::GC_FGD
                                                                         : cv::GC_PR_FGD;
       else if (near.at<std::uint8_t>(V, U))
-        l = cv::GC_PR_BGD;
+        l = (heights && std::isfinite((*heights)[p]) &&
+             (*heights)[p] < s.table_fraction * threshold)
+                ? cv::GC_BGD
+                : cv::GC_PR_BGD;
       any_fg = any_fg || l == cv::GC_FGD || l == cv::GC_PR_FGD;
       any_bg = any_bg || l == cv::GC_BGD || l == cv::GC_PR_BGD;
       labels.at<std::uint8_t>(v, u) = l;

@@ -5,6 +5,7 @@
 /// to a 3D Garment model on the table.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -54,7 +55,9 @@ GarmentPrior prior_from_template(const Template& t) {
 /// @brief Classification and openings of one extracted polygon.
 struct InitialisationResult {
   std::string category;                ///< best-matching prior
-  std::vector<double> scores;          ///< turning-function distance to every prior (same order)
+  /// per prior (same order): turning-function distance, plus the size term when
+  /// OpeningSearchSettings::size_weight > 0; the smallest wins
+  std::vector<double> scores;
   Index prior = -1;                    ///< index of the best prior
   TurningFunctionMatch<double> match;  ///< its alignment
   Overlay overlay;                     ///< template-to-polygon similarity
@@ -75,11 +78,20 @@ inline InitialisationResult initialise_polygon(const Eigen::Matrix2Xd& polygon,
   if (abcm::detail::signed_area_2d(P) < 0) P = P.rowwise().reverse().eval();
   InitialisationResult r;
   double best = std::numeric_limits<double>::infinity();
+  const double area = abcm::detail::signed_area_2d(P);
   for (std::size_t k = 0; k < priors.size(); ++k) {
     const auto m = turning_function_distance(priors[k].outline, P);
-    r.scores.push_back(m.distance);
-    if (m.distance < best) {
-      best = m.distance;
+    double score = m.distance;
+    if (settings.size_weight > 0) {
+      const double prior_area = std::abs(abcm::detail::signed_area_2d(priors[k].outline));
+      if (!(prior_area > 0) || !(area > 0))
+        throw std::invalid_argument("abcm::init::initialise_polygon: an outline has no area");
+      const double l = std::log(area / prior_area);
+      score += settings.size_weight * l * l;
+    }
+    r.scores.push_back(score);
+    if (score < best) {
+      best = score;
       r.prior = Index(k);
       r.match = m;
     }

@@ -182,6 +182,12 @@ struct OpeningSearchSettings {
   /// With `refine`: priors whose turning distance is within this factor of the best one are
   /// candidates, and the one whose refined overlay fits the polygon best wins.
   double candidate_ratio = 1.3;
+  /// Weight of the size term of the classification score, (log(polygon area / prior
+  /// area))^2, added to the turning distance. Only meaningful when polygon and priors share
+  /// a unit (perspective-corrected polygon in metres): a cap and a child's skirt have
+  /// similar outlines but areas 3 times apart. 0 (the default, the paper's scale-invariant
+  /// matching) for image coordinates.
+  double size_weight = 0.0;
 };
 
 /// @brief The opening segment found on the extracted polygon.

@@ -8,18 +8,23 @@
 /// above the table and colour, its outline is corrected onto the table plane, classified
 /// against the priors, and the openings become 3D boundary components in a table frame
 /// (z up, metres) together with the camera pose that a tracker needs. Colour only: the same
-/// classification in (mirrored) pixel coordinates, without a 3D model.
+/// classification in (mirrored) pixel coordinates, without a 3D model. The segmentation is
+/// refined by GrabCut (grabcut.hpp) when abcm is built with OpenCV.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../core/geometry/polygon.hpp"
 #include "../core/models/garment.hpp"
 #include "contour.hpp"
+#include "grabcut.hpp"
 #include "initialiser.hpp"
 #include "segmentation.hpp"
 
@@ -41,41 +46,113 @@ struct RgbdFrame {
   double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  ///< pinhole intrinsics (pixels)
 };
 
+/// @brief The RGB-D frame of a rendered frame and its camera, duck-typed so that init does
+/// not depend on sim: `frame.color` (`width`, `height`, r, g, b `data`), `frame.depth` (a
+/// row-major float image in metres, NaN = missing, e.g. abcm::sim::Frame) and
+/// `camera.intrinsics` (`fx`, `fy`, `cx`, `cy`, e.g. abcm::sim::Camera). Views their memory.
+template <class Frame, class Camera>
+RgbdFrame<float> rgbd_frame_from(const Frame& frame, const Camera& camera) {
+  static_assert(std::is_same_v<std::decay_t<decltype(*frame.depth.data())>, float>,
+                "abcm::init::rgbd_frame_from: the depth image must hold float metres");
+  RgbdFrame<float> f;
+  f.width = int(frame.color.width);
+  f.height = int(frame.color.height);
+  f.colour = frame.color.data.data();
+  f.depth = frame.depth.data();
+  f.fx = double(camera.intrinsics.fx);
+  f.fy = double(camera.intrinsics.fy);
+  f.cx = double(camera.intrinsics.cx);
+  f.cy = double(camera.intrinsics.cy);
+  return f;
+}
+
+/// @brief Camera-to-table transform: x_table = R x_camera + t (the table is the plane z = 0).
+struct TablePose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< camera -> table rotation
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();      ///< camera -> table translation
+};
+
+/// @brief A TablePose from any camera type with `rotation` and `translation` (camera ->
+/// table), e.g. abcm::sim::Camera.
+template <class Camera>
+TablePose table_pose_from(const Camera& cam) {
+  TablePose p;
+  p.R = cam.rotation.template cast<double>();
+  p.t = cam.translation.template cast<double>();
+  return p;
+}
+
+/// @brief Which segmentation initialise_rgbd() runs (Sec. VI, step 1).
+enum class SegmentationMethod {
+  Auto,         ///< GrabCut (grabcut.hpp) when abcm was built with OpenCV, else the colour models
+  ColourModels  ///< the Gaussian colour models of segmentation.hpp only
+};
+
 /// @brief Settings of initialise_rgbd().
 struct RgbdInitSettings {
-  SegmentationSettings segmentation;  ///< colour and height segmentation
-  OpeningSearchSettings openings;     ///< opening search (Eq. 25)
-  Index points_per_opening = 32;      ///< points of each boundary component
-  double skeleton_height = 0.01;      ///< skeleton above the table (m)
+  SegmentationMethod method = SegmentationMethod::Auto;  ///< segmentation
+  SegmentationSettings segmentation;                     ///< colour and height pre-segmentation
+  GrabCutSettings grabcut;                               ///< GrabCut refinement
+  OpeningSearchSettings openings;  ///< opening search (Eq. 25); colour only uses it as is
+  Index points_per_opening = 32;   ///< points of each boundary component
+  double skeleton_height = 0.01;   ///< skeleton above the table (m)
   /// Outline simplification (Douglas-Peucker) tolerance: metres with depth, pixels without.
-  double tolerance_metric = 0.01, tolerance_pixels = 6.0;
+  double tolerance_metric = 0.006, tolerance_pixels = 6.0;
+  /// With depth: OpeningSearchSettings::linearity on the perspective-corrected polygon (tuned
+  /// on simulated scenes, `abcm evaluate-init --linearity`).
+  double linearity_metric = 0.045;
+  /// With depth: OpeningSearchSettings::refine (overlay refinement, fit-based choice among
+  /// close priors). Colour only keeps `openings.refine` (off by default: on the real CloPeMa
+  /// image it moves the openings by hundreds of pixels, see docs/initialisation.md).
+  bool refine_metric = true;
+  /// With depth: OpeningSearchSettings::size_weight (polygon and priors both in metres).
+  double size_weight_metric = 0.1;
   /// A foreground mask computed elsewhere (e.g. another segmentation); null: abcm's own.
   const Mask* mask = nullptr;
+  /// With depth: the camera's known pose above the table; unset: the table plane is fitted
+  /// to the depth of the pixels the colour segmentation calls background.
+  std::optional<TablePose> table;
   int table_sample_step = 2;  ///< every n-th pixel per direction samples the table plane
 };
 
-/// @brief The result of initialise_rgbd(): the classification, and with depth the garment
-/// geometry on the table and the camera pose.
+/// @brief The result of initialise_rgbd(): the classification, the segmentation, and with
+/// depth the garment geometry on the table and the camera pose.
 template <class Scalar>
 struct RgbdInitialisation {
   InitialisationResult result;  ///< category, scores, openings and skeleton (polygon frame)
   bool metric = false;          ///< true with depth: `geometry` and the pose are defined
   Mask mask;                    ///< the foreground mask used
+  std::string segmentation;     ///< "grabcut", "colour-models" or "given" (settings.mask)
   Eigen::Matrix2Xd polygon;     ///< the garment's outline polygon (polygon frame, Sec. VI)
   /// Table frame from camera frame: x_table = R x_camera + t. Give both to the tracker as
   /// its camera pose (TrackerSettings::camera_rotation = R, camera_translation = t).
   Eigen::Matrix<Scalar, 3, 3> table_from_camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Vec3<Scalar> table_from_camera_translation = Vec3<Scalar>::Zero();  ///< t of the pose above
   GarmentGeometry<Scalar> geometry;  ///< openings and skeleton in the table frame (metric)
+  double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  ///< the frame's intrinsics (pixels)
 
   /// Pixel (u, v) of a point of the polygon frame (table metres or mirrored pixels).
-  Eigen::Vector2d to_pixel(const Eigen::Vector2d& q, double fx, double fy, double cx,
-                           double cy) const {
+  Eigen::Vector2d to_pixel(const Eigen::Vector2d& q) const {
     if (!metric) return Eigen::Vector2d(q.x(), -q.y());
     const Eigen::Matrix3d R = table_from_camera_rotation.template cast<double>();
     const Eigen::Vector3d t = table_from_camera_translation.template cast<double>();
     const Eigen::Vector3d c = R.transpose() * (Eigen::Vector3d(q.x(), q.y(), 0) - t);
     return Eigen::Vector2d(fx * c.x() / c.z() + cx, fy * c.y() / c.z() + cy);
+  }
+  /// Polygon-frame point of pixel `px` (on the table plane with depth, mirrored without);
+  /// false when its view ray misses the table.
+  bool to_polygon_frame(const Eigen::Vector2d& px, Eigen::Vector2d& q) const {
+    if (!metric) {
+      q = Eigen::Vector2d(px.x(), -px.y());
+      return true;
+    }
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    if (!image_to_table(px.x(), px.y(), fx, fy, cx, cy,
+                        table_from_camera_rotation.template cast<double>(),
+                        table_from_camera_translation.template cast<double>(), p))
+      return false;
+    q = p.head<2>();
+    return true;
   }
   /// @brief The Garment model of `geometry`. @throws std::logic_error without depth.
   Garment<Scalar> garment(const GarmentParameters<Scalar>& params = {}) const {
@@ -115,7 +192,11 @@ double frame_depth(const RgbdFrame<Depth>& f, int u, int v) {
 
 /// @brief Classifies the garment of `frame` against `priors` and finds its openings
 /// (Sec. VI); with depth also builds its 3D geometry on the table (see the file comment).
+/// The one initialisation entry point of the library (`abcm init`, `abcm evaluate-init`).
 ///
+/// Segmentation: settings.mask if given; else with depth the height pre-segmentation
+/// refined by the colour models (segment_garment()), without depth segment_by_colour();
+/// then GrabCut (grabcut_refine()) when `settings.method` is Auto and OpenCV is built in.
 /// Priors usually come from the shipped templates:
 /// `prior_from_template(abcm::sim::load_shipped_template<double>("pants", "adult"))`.
 /// @throws std::invalid_argument for a frame without colour, bad sizes or intrinsics, or
@@ -137,75 +218,97 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
   const std::vector<std::uint8_t> rgb = detail::packed_rgb(frame);
   RgbdInitialisation<Scalar> out;
   out.metric = metric;
+  out.fx = frame.fx;
+  out.fy = frame.fy;
+  out.cx = frame.cx;
+  out.cy = frame.cy;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // camera -> table
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
   auto camera_point = [&](double u, double v, double z) {
     return Eigen::Vector3d((u - frame.cx) * z / frame.fx, (v - frame.cy) * z / frame.fy, z);
   };
+  const bool grabcut = settings.method == SegmentationMethod::Auto && grabcut_available();
+  std::vector<float> heights;
   if (metric) {
-    // table plane: fitted to the points the colour segmentation calls background
-    const Mask colour_mask =
-        settings.mask ? *settings.mask : segment_by_colour(W, H, rgb, settings.segmentation);
-    const int step = std::max(1, settings.table_sample_step);
-    std::vector<Eigen::Vector3d> bg;
-    for (int v = 0; v < H; v += step)
-      for (int u = 0; u < W; u += step) {
-        const double z = detail::frame_depth(frame, u, v);
-        if (std::isfinite(z) && !colour_mask.at(u, v)) bg.push_back(camera_point(u, v, z));
-      }
-    if (bg.size() < 100)
-      throw std::runtime_error(
-          "abcm::init::initialise_rgbd: too few background depth points "
-          "for the table");
-    Points3<double> B(3, Index(bg.size()));
-    for (std::size_t k = 0; k < bg.size(); ++k)
-      B.col(Index(k)) = bg[k];
-    auto plane = best_fit_plane(B);
-    if (plane.normal.z() > 0) plane.normal = -plane.normal;  // towards the camera
-    // table frame: z along the normal, origin on the plane
-    const Eigen::Vector3d z = plane.normal, x = z.unitOrthogonal(), y = z.cross(x);
-    R.row(0) = x.transpose();
-    R.row(1) = y.transpose();
-    R.row(2) = z.transpose();
-    t = -R * plane.point;
-    if (settings.mask) {
-      out.mask = *settings.mask;
-    } else {
-      std::vector<float> heights(std::size_t(W) * std::size_t(H), std::nanf(""));
+    if (settings.table) {
+      R = settings.table->R;
+      t = settings.table->t;
+    } else {  // table plane: fitted to the points the colour segmentation calls background
+      const Mask colour_mask =
+          settings.mask ? *settings.mask : segment_by_colour(W, H, rgb, settings.segmentation);
+      const int step = std::max(1, settings.table_sample_step);
+      std::vector<Eigen::Vector3d> bg;
+      for (int v = 0; v < H; v += step)
+        for (int u = 0; u < W; u += step) {
+          const double z = detail::frame_depth(frame, u, v);
+          if (std::isfinite(z) && !colour_mask.at(u, v)) bg.push_back(camera_point(u, v, z));
+        }
+      if (bg.size() < 100)
+        throw std::runtime_error(
+            "abcm::init::initialise_rgbd: too few background depth points for the table");
+      Points3<double> B(3, Index(bg.size()));
+      for (std::size_t k = 0; k < bg.size(); ++k)
+        B.col(Index(k)) = bg[k];
+      auto plane = best_fit_plane(B);
+      if (plane.normal.z() > 0) plane.normal = -plane.normal;  // towards the camera
+      // table frame: z along the normal, origin on the plane
+      const Eigen::Vector3d z = plane.normal, x = z.unitOrthogonal(), y = z.cross(x);
+      R.row(0) = x.transpose();
+      R.row(1) = y.transpose();
+      R.row(2) = z.transpose();
+      t = -R * plane.point;
+    }
+    if (!settings.mask) {
+      heights.assign(std::size_t(W) * std::size_t(H), std::nanf(""));
       for (int v = 0; v < H; ++v)
         for (int u = 0; u < W; ++u) {
           const double d = detail::frame_depth(frame, u, v);
           if (std::isfinite(d))
             heights[std::size_t(v) * std::size_t(W) + std::size_t(u)] =
-                float(z.dot(camera_point(u, v, d) - plane.point));
+                float((R * camera_point(u, v, d) + t).z());
         }
-      out.mask = segment_garment(W, H, heights, rgb, settings.segmentation);
     }
+  }
+  if (settings.mask) {
+    out.mask = *settings.mask;
+    out.segmentation = "given";
   } else {
-    out.mask = settings.mask ? *settings.mask : segment_by_colour(W, H, rgb, settings.segmentation);
+    out.mask = metric ? segment_garment(W, H, heights, rgb, settings.segmentation)
+                      : segment_by_colour(W, H, rgb, settings.segmentation);
+    out.segmentation = "colour-models";
+    if (grabcut) {
+      if (metric)
+        heights = smooth_heights(W, H, heights, settings.segmentation.height_radius);
+      out.mask = grabcut_refine(out.mask, rgb, settings.grabcut, metric ? &heights : nullptr,
+                                settings.segmentation.height_threshold);
+      out.segmentation = "grabcut";
+    }
   }
   const Eigen::Matrix2Xd boundary = trace_boundary(out.mask);
   if (boundary.cols() < 10)
     throw std::runtime_error("abcm::init::initialise_rgbd: no garment found in the image");
+  out.table_from_camera_rotation = R.cast<Scalar>();
+  out.table_from_camera_translation = t.cast<Scalar>();
   // the outline in a y-up frame: table coordinates (m) or mirrored pixels
   Eigen::Matrix2Xd outline(2, boundary.cols());
   for (Index i = 0; i < boundary.cols(); ++i) {
-    if (metric) {
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      if (!image_to_table(boundary(0, i), boundary(1, i), frame.fx, frame.fy, frame.cx, frame.cy, R,
-                          t, p))
-        throw std::runtime_error(
-            "abcm::init::initialise_rgbd: an outline pixel's view ray misses the table plane");
-      outline.col(i) = p.head<2>();
-    } else {
-      outline.col(i) << boundary(0, i), -boundary(1, i);
-    }
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();
+    if (!out.to_polygon_frame(boundary.col(i), q))
+      throw std::runtime_error(
+          "abcm::init::initialise_rgbd: an outline pixel's view ray misses the table plane");
+    outline.col(i) = q;
   }
-  const double tolerance = metric ? settings.tolerance_metric : settings.tolerance_pixels;
-  out.polygon = approximate_polygon(outline, tolerance);
-  out.result = initialise_polygon(out.polygon, priors, settings.openings);
-  out.table_from_camera_rotation = R.cast<Scalar>();
-  out.table_from_camera_translation = t.cast<Scalar>();
+  out.polygon =
+      approximate_polygon(outline, metric ? settings.tolerance_metric : settings.tolerance_pixels);
+  if (out.polygon.cols() < 3)
+    throw std::runtime_error("abcm::init::initialise_rgbd: the garment's outline is degenerate");
+  OpeningSearchSettings search = settings.openings;
+  if (metric) {
+    search.linearity = settings.linearity_metric;
+    search.refine = settings.refine_metric;
+    search.size_weight = settings.size_weight_metric;
+  }
+  out.result = initialise_polygon(out.polygon, priors, search);
   if (metric)
     out.geometry = garment_geometry_on_table(out.result, priors[std::size_t(out.result.prior)],
                                              settings.points_per_opening, settings.skeleton_height)

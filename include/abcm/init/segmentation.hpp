@@ -4,10 +4,13 @@
 /// perspective correction of image points onto the table plane.
 ///
 /// The paper pre-segments by height above the table, learns colour models of foreground
-/// and background from that pre-segmentation, and runs GrabCut. This header implements the
-/// pre-segmentation and a per-pixel colour refinement with one Gaussian (diagonal
-/// covariance) per class, combined with the height evidence; GrabCut's graph-cut smoothing is
-/// not implemented (the largest connected region is kept instead).
+/// and background from that pre-segmentation, and runs GrabCut (grabcut.hpp). This header
+/// implements the pre-segmentation and a per-pixel colour refinement with one Gaussian
+/// (diagonal covariance) per class, combined with the height evidence, and keeps the largest
+/// connected region. A flat garment is only a few millimetres high while a Kinect's depth
+/// noise is about as large per pixel, so the heights are averaged over a small window first
+/// (smooth_heights()), and the colour evidence is bounded: inside the garment and on the open
+/// table the height decides, along the outline (where the window straddles it) the colour.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -24,9 +28,13 @@ namespace abcm::init {
 
 /// @brief Parameters of segment_garment() and segment_by_colour().
 struct SegmentationSettings {
-  double height_threshold = 0.003;  ///< pre-segmentation: foreground above this height (m)
-  double height_sigma = 0.002;      ///< spread of the height evidence (m)
+  double height_threshold = 0.002;  ///< pre-segmentation: foreground above this height (m)
+  double height_sigma = 0.0005;     ///< spread of the (window-averaged) height evidence (m)
+  int height_radius = 3;            ///< heights are averaged over (2 r + 1)^2 pixels (0: off)
   double colour_weight = 1.0;       ///< weight of the colour log-likelihood ratio
+  /// bound on the weighted colour log-likelihood ratio, so that a table region coloured like
+  /// the garment (or a garment part coloured like the table) cannot outvote clear heights
+  double colour_cap = 3.0;
   bool use_colour = true;           ///< refine with the colour models
   int border = 8;  ///< colour only: the image border (pixels) that samples the background
   int colour_iterations = 4;  ///< colour only: refinements of the two colour models
@@ -34,6 +42,47 @@ struct SegmentationSettings {
   /// unknown, e.g. beyond the table's edge
   double unknown_height_penalty = 4.0;
 };
+
+/// @brief Heights averaged over the (2 radius + 1)^2 window around each pixel, ignoring
+/// unknown (non-finite) ones; NaN where the whole window is unknown. O(width height) with
+/// summed-area tables. radius 0 returns the heights unchanged.
+/// @throws std::invalid_argument on a size mismatch or a negative radius.
+inline std::vector<float> smooth_heights(int width, int height, const std::vector<float>& heights,
+                                         int radius) {
+  const std::size_t W = std::size_t(std::max(width, 0)), H = std::size_t(std::max(height, 0));
+  if (width <= 0 || height <= 0 || heights.size() != W * H || radius < 0)
+    throw std::invalid_argument("abcm::init::smooth_heights: bad size or radius");
+  if (radius == 0) return heights;
+  // summed-area tables of the known heights and of their count, (W + 1) x (H + 1)
+  std::vector<double> sum((W + 1) * (H + 1), 0.0), cnt((W + 1) * (H + 1), 0.0);
+  for (std::size_t v = 0; v < H; ++v) {
+    double row_sum = 0, row_cnt = 0;
+    for (std::size_t u = 0; u < W; ++u) {
+      const float h = heights[v * W + u];
+      if (std::isfinite(h)) {
+        row_sum += double(h);
+        row_cnt += 1;
+      }
+      sum[(v + 1) * (W + 1) + u + 1] = sum[v * (W + 1) + u + 1] + row_sum;
+      cnt[(v + 1) * (W + 1) + u + 1] = cnt[v * (W + 1) + u + 1] + row_cnt;
+    }
+  }
+  std::vector<float> out(W * H, std::numeric_limits<float>::quiet_NaN());
+  const std::size_t r = std::size_t(radius);
+  for (std::size_t v = 0; v < H; ++v) {
+    const std::size_t v0 = v > r ? v - r : 0, v1 = std::min(H, v + r + 1);
+    for (std::size_t u = 0; u < W; ++u) {
+      const std::size_t u0 = u > r ? u - r : 0, u1 = std::min(W, u + r + 1);
+      auto box = [&](const std::vector<double>& t) {
+        return t[v1 * (W + 1) + u1] - t[v0 * (W + 1) + u1] - t[v1 * (W + 1) + u0] +
+               t[v0 * (W + 1) + u0];
+      };
+      const double c = box(cnt);
+      if (c > 0.5) out[v * W + u] = float(box(sum) / c);
+    }
+  }
+  return out;
+}
 
 namespace detail {
 /// One diagonal Gaussian in RGB.
@@ -78,15 +127,18 @@ bool fit_colour(const std::vector<std::uint8_t>& rgb, std::size_t n, Select sele
 }  // namespace detail
 
 /// @brief Foreground mask of a garment lying on a table (RGB-D input).
-/// @param heights width*height heights above the table (m), row-major, NaN where unknown.
+/// @param raw_heights width*height heights above the table (m), row-major, NaN where
+///        unknown; averaged by smooth_heights() with `s.height_radius` first.
 /// @param rgb optional width*height*3 colour bytes (empty: height only).
 /// @throws std::invalid_argument on size mismatches.
-inline Mask segment_garment(int width, int height, const std::vector<float>& heights,
+inline Mask segment_garment(int width, int height, const std::vector<float>& raw_heights,
                             const std::vector<std::uint8_t>& rgb,
                             const SegmentationSettings& s = {}) {
   const std::size_t n = std::size_t(width) * std::size_t(height);
-  if (width <= 0 || height <= 0 || heights.size() != n || (!rgb.empty() && rgb.size() != 3 * n))
+  if (width <= 0 || height <= 0 || raw_heights.size() != n ||
+      (!rgb.empty() && rgb.size() != 3 * n))
     throw std::invalid_argument("abcm::init::segment_garment: image sizes do not match");
+  const std::vector<float> heights = smooth_heights(width, height, raw_heights, s.height_radius);
   Mask m;
   m.width = width;
   m.height = height;
@@ -100,11 +152,13 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& hei
       detail::fit_colour(
           rgb, n, [&](std::size_t p) { return std::isfinite(heights[p]) && !m.data[p]; }, bg)) {
     for (std::size_t p = 0; p < n; ++p) {
-      const double llr = fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p]);
+      const double llr = std::clamp(
+          s.colour_weight * (fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p])),
+          -s.colour_cap, s.colour_cap);
       const double h = heights[p];
       const double hterm =
           std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : -s.unknown_height_penalty;
-      m.data[p] = s.colour_weight * llr + hterm > 0 ? 1 : 0;
+      m.data[p] = llr + hterm > 0 ? 1 : 0;
     }
   }
   keep_largest_region(m);
