@@ -23,7 +23,7 @@ const char* kEvaluateUsage =
     "usage: abcm evaluate-init [--scenes-per-category N] [--seed S] [--out table.json]\n"
     "                          [--segmentation auto|colour-models] [--adult-view F]\n"
     "                          [--tolerance M] [--linearity X] [--candidate-ratio R]\n"
-    "                          [--debug-dir DIR]\n"
+    "                          [--debug-dir DIR] [--colour-only]\n"
     "  Runs the initialisation (Sec. VI) on N random simulated flat scenes per category\n"
     "  (default 10; sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
     "  S + 1000 * category + scene (default S = 5000), and prints Table I (opening position,\n"
@@ -33,7 +33,9 @@ const char* kEvaluateUsage =
     "  (default 1.25) so that they fit in the image. --tolerance: Douglas-Peucker tolerance on\n"
     "  the table (m, default 0.006); --linearity, --candidate-ratio: OpeningSearchSettings.\n"
     "  --debug-dir: the debug overlay (as abcm init --debug-image) of every misclassified\n"
-    "  scene and every scene with an opening more than 50 mm off, as DIR/<scene>.png.\n";
+    "  scene and every scene with an opening more than 50 mm off, as DIR/<scene>.png.\n"
+    "  --colour-only: without the depth image (colour segmentation, matching in pixels; the\n"
+    "  errors are still measured on the table through the true camera pose).\n";
 
 /// Table I errors of one background condition.
 struct Condition {
@@ -77,12 +79,13 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   int per_category = 10;
   std::uint64_t seed = 5000;
   std::string out_path, method = "auto", debug_dir;
+  bool colour_only = false;
   double adult_eye = 1.25;
   abcm::init::RgbdInitSettings settings;
   abcm::cli::ArgParser parser("abcm evaluate-init", kEvaluateUsage);
   parser.value("--scenes-per-category", per_category).value("--seed", seed);
   parser.value("--out", out_path).value("--segmentation", method).value("--adult-view", adult_eye);
-  parser.value("--debug-dir", debug_dir);
+  parser.value("--debug-dir", debug_dir).flag("--colour-only", colour_only, true);
   parser.value("--tolerance", settings.tolerance_metric)
       .value("--linearity", settings.linearity_metric)
       .value("--candidate-ratio", settings.openings.candidate_ratio);
@@ -124,6 +127,17 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       const auto& cam = scene.camera();
       const int W = int(frame.color.width), H = int(frame.color.height);
       settings.table = abcm::init::table_pose_from(cam);  // the known camera pose
+      auto to_table = [&](const Eigen::Vector2d& px, Eigen::Vector2d& q) {
+        Eigen::Vector3d p = Eigen::Vector3d::Zero();
+        const auto& k = cam.intrinsics;
+        if (!abcm::init::image_to_table(px.x(), px.y(), k.fx, k.fy, k.cx, k.cy, settings.table->R,
+                                        settings.table->t, p))
+          return false;
+        q = p.head<2>();
+        return true;
+      };
+      auto rgbd = abcm::init::rgbd_frame_from(frame, cam);
+      if (colour_only) rgbd.depth = nullptr;
       const std::string label =
           categories[ci] + "/" + so.size + "/" + cond_name[b] + " seed " + std::to_string(s);
       // the debug overlay of this scene (a misclassification or a gross opening error)
@@ -140,7 +154,7 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       };
       abcm::init::RgbdInitialisation<double> r;
       try {
-        r = abcm::init::initialise_rgbd(abcm::init::rgbd_frame_from(frame, cam), priors, settings);
+        r = abcm::init::initialise_rgbd(rgbd, priors, settings);
       } catch (const std::exception& e) {  // counted as a misclassification
         std::printf("  failed: %s: %s\n", label.c_str(), e.what());
         ++cond[b].scenes;
@@ -176,11 +190,14 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       for (std::size_t o = 0; o < r.result.openings.size(); ++o) {
         const auto& truth = frame.truth.openings[o];
         const Eigen::Vector2d ta = truth.image_segment[0], tb = truth.image_segment[1];
-        const Eigen::Vector2d a = r.result.openings[o].a, b2 = r.result.openings[o].b;
-        const auto px = abcm::init::segment_error(r.to_pixel(a), r.to_pixel(b2), ta, tb);
-        Eigen::Vector2d qa = Eigen::Vector2d::Zero(), qb = qa;
-        if (!r.to_polygon_frame(ta, qa) || !r.to_polygon_frame(tb, qb)) continue;
-        const auto mm = abcm::init::segment_error(a, b2, qa, qb);
+        const Eigen::Vector2d pa = r.to_pixel(r.result.openings[o].a),
+                              pb = r.to_pixel(r.result.openings[o].b);
+        const auto px = abcm::init::segment_error(pa, pb, ta, tb);
+        // on the table through the true camera pose (colour only has no metric result)
+        Eigen::Vector2d qa, qb, fa, fb;
+        if (!to_table(ta, qa) || !to_table(tb, qb) || !to_table(pa, fa) || !to_table(pb, fb))
+          continue;
+        const auto mm = abcm::init::segment_error(fa, fb, qa, qb);
         c.pos_px.add(px.position);
         c.len_px.add(px.length);
         c.ori_img.add(px.orientation * deg);
@@ -204,7 +221,8 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       if (scene_worst > 50) dump(r);
     }
 
-  std::printf("segmentation: %s\n", segmentation_ran.c_str());
+  std::printf("segmentation: %s%s\n", segmentation_ran.c_str(),
+              colour_only ? " (colour only, no depth)" : "");
   std::printf("\nTable I: initialisation errors against the true opening segments\n");
   std::printf("%-34s %9s %9s   %9s %9s\n", "", "black", "", "multicol", "");
   std::printf("%-34s %9s %9s   %9s %9s\n", "", "mean", "SD", "mean", "SD");
@@ -266,6 +284,7 @@ int run_evaluate_init(const std::vector<std::string>& args) {
                                                {"scenes", total},
                                                {"seed", double(seed)},
                                                {"segmentation", segmentation_ran},
+                                               {"colour_only", colour_only},
                                                {"categories", cats},
                                                {"confusion", cm},
                                                {"black", stats_json(cond[0])},

@@ -229,8 +229,7 @@ TEST_CASE("real CloPeMa pants through both segmentation paths", "[init][real]") 
     }
     WARN("CloPeMa cloC00023 (" << r.segmentation << "): mask IoU against poly_c " << iou
                                << ", mean opening position error " << pos.mean() << " px");
-    // issue 13 asks for <= 8 px; the colour models meet it (7.2 px), GrabCut does not yet
-    // (19.2 px on 2026-12-17: its region follows the jeans' shadowed edges)
-    CHECK(pos.mean() <= (r.segmentation == "grabcut" ? 25.0 : 8.0));
+    // issue 13: <= 8 px for both segmentation paths
+    CHECK(pos.mean() <= 8.0);
   }
 }

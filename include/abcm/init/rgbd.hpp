@@ -96,8 +96,13 @@ struct RgbdInitSettings {
   OpeningSearchSettings openings;  ///< opening search (Eq. 25); colour only uses it as is
   Index points_per_opening = 32;   ///< points of each boundary component
   double skeleton_height = 0.01;   ///< skeleton above the table (m)
-  /// Outline simplification (Douglas-Peucker) tolerance: metres with depth, pixels without.
-  double tolerance_metric = 0.006, tolerance_pixels = 6.0;
+  /// Outline simplification (Douglas-Peucker) tolerance with depth (m, on the table).
+  double tolerance_metric = 0.006;
+  /// Without depth: the tolerance as a fraction of the traced outline's perimeter, so that
+  /// the polygon does not depend on the image resolution or the garment's distance (0.004:
+  /// 14 px on the 1280 x 1024 CloPeMa pants, whose openings are stable for 11-24 px; 6 mm
+  /// on the table is 0.0016-0.0085 of the shipped templates' perimeters).
+  double tolerance_relative = 0.004;
   /// With depth: OpeningSearchSettings::linearity on the perspective-corrected polygon (tuned
   /// on simulated scenes, `abcm evaluate-init --linearity`).
   double linearity_metric = 0.045;
@@ -299,7 +304,8 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
     outline.col(i) = q;
   }
   out.polygon =
-      approximate_polygon(outline, metric ? settings.tolerance_metric : settings.tolerance_pixels);
+      approximate_polygon(outline, metric ? settings.tolerance_metric
+                                          : settings.tolerance_relative * perimeter_2d(outline));
   if (out.polygon.cols() < 3)
     throw std::runtime_error("abcm::init::initialise_rgbd: the garment's outline is degenerate");
   OpeningSearchSettings search = settings.openings;
