@@ -144,9 +144,10 @@ int run_evaluate_init(const std::vector<std::string>& args) {
       auto dump = [&](const abcm::init::RgbdInitialisation<double>& r) {
         if (debug_dir.empty()) return;
         abcm::io::Image8 overlay = frame.color;
-        overlay.data = abcm::init::draw_debug_overlay(
-            W, H, frame.color.data, r.mask, r.polygon, r.result, priors[std::size_t(r.result.prior)],
-            [&](const Eigen::Vector2d& q) { return r.to_pixel(q); });
+        overlay.data =
+            abcm::init::draw_debug_overlay(W, H, frame.color.data, r.mask, r.polygon, r.result,
+                                           priors[std::size_t(r.result.prior)],
+                                           [&](const Eigen::Vector2d& q) { return r.to_pixel(q); });
         const std::string path = debug_dir + "/" + categories[ci] + "_" + so.size + "_" +
                                  cond_name[b] + "_" + std::to_string(s) + ".png";
         abcm::io::write_png(path, overlay);
@@ -241,9 +242,10 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   row("position error, mm (table)", &Condition::pos_mm_visible);
   row("length error, mm (table)", &Condition::len_mm_visible);
   row("orientation error, deg (table)", &Condition::ori_visible);
-  std::printf("openings (of correctly classified garments) outside the image: %d black, %d "
-              "multicolor\n",
-              cond[0].hidden, cond[1].hidden);
+  std::printf(
+      "openings (of correctly classified garments) outside the image: %d black, %d "
+      "multicolor\n",
+      cond[0].hidden, cond[1].hidden);
   std::printf("scenes with the garment touching the image border: %d black, %d multicolor\n",
               cond[0].cut, cond[1].cut);
   int total = 0, correct = 0;

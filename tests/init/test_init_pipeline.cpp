@@ -125,8 +125,8 @@ TEST_CASE("pipeline on simulated RGB-D scenes: both segmentation paths", "[init]
       so.size = ci % 3 ? "child" : "adult";
       abcm::sim::Scenario<double> scene(cats[ci], "flat", 40 + ci, so);
       const auto frame = scene.render();
-      const auto r = abcm::init::initialise_rgbd(
-          abcm::init::rgbd_frame_from(frame, scene.camera()), priors, with_method(method));
+      const auto r = abcm::init::initialise_rgbd(abcm::init::rgbd_frame_from(frame, scene.camera()),
+                                                 priors, with_method(method));
       ran = r.segmentation;
       ++runs;
       abcm::init::Mask truth = r.mask;

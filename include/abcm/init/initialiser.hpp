@@ -54,14 +54,14 @@ GarmentPrior prior_from_template(const Template& t) {
 
 /// @brief Classification and openings of one extracted polygon.
 struct InitialisationResult {
-  std::string category;                ///< best-matching prior
+  std::string category;  ///< best-matching prior
   /// per prior (same order): turning-function distance, plus the size term when
   /// OpeningSearchSettings::size_weight > 0; the smallest wins
   std::vector<double> scores;
-  Index prior = -1;                    ///< index of the best prior
-  TurningFunctionMatch<double> match;  ///< its alignment
-  Overlay overlay;                     ///< template-to-polygon similarity
-  std::vector<FoundOpening> openings;  ///< per opening of the prior
+  Index prior = -1;                                  ///< index of the best prior
+  TurningFunctionMatch<double> match;                ///< its alignment
+  Overlay overlay;                                   ///< template-to-polygon similarity
+  std::vector<FoundOpening> openings;                ///< per opening of the prior
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  ///< deformed skeleton's central point
   std::vector<Eigen::Matrix2Xd> branches;            ///< deformed branches (polygon frame)
 };

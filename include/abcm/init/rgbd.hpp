@@ -282,8 +282,7 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
                       : segment_by_colour(W, H, rgb, settings.segmentation);
     out.segmentation = "colour-models";
     if (grabcut) {
-      if (metric)
-        heights = smooth_heights(W, H, heights, settings.segmentation.height_radius);
+      if (metric) heights = smooth_heights(W, H, heights, settings.segmentation.height_radius);
       out.mask = grabcut_refine(out.mask, rgb, settings.grabcut, metric ? &heights : nullptr,
                                 settings.segmentation.height_threshold);
       out.segmentation = "grabcut";

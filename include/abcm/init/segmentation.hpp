@@ -35,8 +35,8 @@ struct SegmentationSettings {
   /// bound on the weighted colour log-likelihood ratio, so that a table region coloured like
   /// the garment (or a garment part coloured like the table) cannot outvote clear heights
   double colour_cap = 3.0;
-  bool use_colour = true;           ///< refine with the colour models
-  int border = 8;  ///< colour only: the image border (pixels) that samples the background
+  bool use_colour = true;  ///< refine with the colour models
+  int border = 8;          ///< colour only: the image border (pixels) that samples the background
   int colour_iterations = 4;  ///< colour only: refinements of the two colour models
   /// RGB-D: evidence against the garment (in units of the height term) where the depth is
   /// unknown, e.g. beyond the table's edge
@@ -135,8 +135,7 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& raw
                             const std::vector<std::uint8_t>& rgb,
                             const SegmentationSettings& s = {}) {
   const std::size_t n = std::size_t(width) * std::size_t(height);
-  if (width <= 0 || height <= 0 || raw_heights.size() != n ||
-      (!rgb.empty() && rgb.size() != 3 * n))
+  if (width <= 0 || height <= 0 || raw_heights.size() != n || (!rgb.empty() && rgb.size() != 3 * n))
     throw std::invalid_argument("abcm::init::segment_garment: image sizes do not match");
   const std::vector<float> heights = smooth_heights(width, height, raw_heights, s.height_radius);
   Mask m;
@@ -152,9 +151,9 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& raw
       detail::fit_colour(
           rgb, n, [&](std::size_t p) { return std::isfinite(heights[p]) && !m.data[p]; }, bg)) {
     for (std::size_t p = 0; p < n; ++p) {
-      const double llr = std::clamp(
-          s.colour_weight * (fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p])),
-          -s.colour_cap, s.colour_cap);
+      const double llr =
+          std::clamp(s.colour_weight * (fg.log_density(&rgb[3 * p]) - bg.log_density(&rgb[3 * p])),
+                     -s.colour_cap, s.colour_cap);
       const double h = heights[p];
       const double hterm =
           std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : -s.unknown_height_penalty;
