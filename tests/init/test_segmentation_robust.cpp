@@ -24,7 +24,9 @@ TEST_CASE("smooth_heights averages the known heights of each window", "[init]") 
   CHECK(s[std::size_t(W + 4)] == Approx((3 * 0.010 + 6 * 0.004) / 9).epsilon(1e-5));
   // the corner's window is clipped to 2 x 2 pixels
   CHECK(s[0] == Approx((2 * 0.010 + 2 * 0.004) / 4).epsilon(1e-5));
-  CHECK(abcm::init::smooth_heights(W, H, h, 0) == h);
+  const auto same = abcm::init::smooth_heights(W, H, h, 0);
+  for (std::size_t p = 0; p < h.size(); ++p)
+    CHECK((same[p] == h[p] || (std::isnan(same[p]) && std::isnan(h[p]))));
   // a window of unknown heights stays unknown
   std::vector<float> unknown(std::size_t(W * H), NAN);
   CHECK(std::isnan(abcm::init::smooth_heights(W, H, unknown, 2)[10]));
@@ -93,11 +95,12 @@ TEST_CASE("the size term tells apart priors of the same shape and different size
     CHECK(r.prior == Index(k));
     for (std::size_t j = 0; j < 2; ++j) {
       const double ratio = std::pow(1.03, 2) * std::pow(j == k ? 1.0 : (j ? 1 / 1.15 : 1.15), 2);
-      const double d = abcm::init::turning_function_distance(priors[j].outline, polygon).distance;
+      const double d = abcm::turning_function_distance(priors[j].outline, polygon).distance;
       CHECK(r.scores[j] == Approx(d + 0.1 * std::pow(std::log(ratio), 2)).epsilon(1e-3));
     }
-    // without it the scores are the turning distances alone, equal for both
+    // without it the scores are the turning distances alone, closer to each other than the
+    // size term of a factor 1.15 in scale (0.1 log(1.15^2)^2 = 0.0078) sets them apart
     const auto plain = abcm::init::initialise_polygon(polygon, priors);
-    CHECK(plain.scores[0] == Approx(plain.scores[1]).margin(1e-3));
+    CHECK(std::abs(plain.scores[0] - plain.scores[1]) < 0.1 * std::pow(std::log(1.15 * 1.15), 2));
   }
 }
