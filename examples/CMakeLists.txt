@@ -26,4 +26,8 @@ if(ABCM_BUILD_TESTS)
       COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/cli_bad_input.sh $<TARGET_FILE:abcm_cli> ${_cmd})
     set_tests_properties(cli:${_cmd}_bad_input PROPERTIES LABELS cli TIMEOUT 120)
   endforeach()
+  # `abcm sim` and `abcm track` simulate the same world (issue 15, item 4)
+  add_test(NAME cli:same_world
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/cli_same_world.sh $<TARGET_FILE:abcm_cli>)
+  set_tests_properties(cli:same_world PROPERTIES LABELS cli TIMEOUT 120)
 endif()

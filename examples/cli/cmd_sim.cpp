@@ -51,8 +51,10 @@ int run_sim(const std::vector<std::string>& args) {
     abcm::cli::write_sim_recording(
         opt, frames, out, encoding,
         [&](const abcm::sim::Frame<double>& frame, const std::string& dir) {
-          std::printf("frame %4d/%d  t=%.3f s  %s%s", frame.index + 1, frames, double(frame.time),
-                      frame.truth.grasped ? "grasped" : "free", frame.truth.flat ? ", flat" : "");
+          // the frame number of frame_NNNN and of `abcm track` (frame 0 is the first)
+          std::printf("frame %4d (%d of %d)  t=%.3f s  %s%s", frame.index, frame.index + 1, frames,
+                      double(frame.time), frame.truth.grasped ? "grasped" : "free",
+                      frame.truth.flat ? ", flat" : "");
           for (const auto& o : frame.truth.openings)
             std::printf("  S(%s)=%.3f", o.name.c_str(), double(o.opening_size));
           std::printf("  -> %s\n", dir.c_str());

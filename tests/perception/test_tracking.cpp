@@ -7,6 +7,7 @@
 #include <limits>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "synthetic.hpp"
 
 namespace ap = abcm::perception;
@@ -57,6 +58,9 @@ void operator delete[](void* p, std::size_t) noexcept {
 }
 void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
+}
+long abcm_test::allocation_count() {
+  return g_allocations.load();
 }
 
 using abcm_test::circle;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "../core/config.hpp"
@@ -202,40 +203,60 @@ class DepthImageCloud {
   Scalar scale_ = Scalar(1);
 };
 
+/// @brief Least squares of the pinhole model \f$ u = f_x x/z + c_x \f$,
+/// \f$ v = f_y y/z + c_y \f$ over (point, pixel) pairs: what estimate_intrinsics() fits, and
+/// the Tracker when a cloud does not match its camera's intrinsics. No allocation.
+struct IntrinsicsFit {
+  Eigen::Matrix2d au = Eigen::Matrix2d::Zero(), av = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  int count = 0;  ///< pairs added
+
+  /// Adds camera-frame point `p` (finite, z > 0) seen at pixel (u, v).
+  template <class DP>
+  void add(const Eigen::MatrixBase<DP>& p, double u, double v) {
+    const double a = double(p(0)) / double(p(2)), b = double(p(1)) / double(p(2));
+    au += Eigen::Vector2d(a, 1) * Eigen::RowVector2d(a, 1);
+    bu += Eigen::Vector2d(a, 1) * u;
+    av += Eigen::Vector2d(b, 1) * Eigen::RowVector2d(b, 1);
+    bv += Eigen::Vector2d(b, 1) * v;
+    ++count;
+  }
+  /// @brief The fitted intrinsics into `k`. @return nullptr on success, else why not (fewer
+  /// than 16 pairs or not spread, or a non-positive focal length).
+  template <class S>
+  const char* solve(PinholeIntrinsics<S>& k) const {
+    if (count < 16 || std::abs(au.determinant()) < 1e-12 || std::abs(av.determinant()) < 1e-12)
+      return "too few valid points";
+    const Eigen::Vector2d su = au.inverse() * bu, sv = av.inverse() * bv;
+    if (!(su(0) > 0) || !(sv(0) > 0) || !su.allFinite() || !sv.allFinite())
+      return "degenerate cloud";
+    k.fx = S(su(0));
+    k.cx = S(su(1));
+    k.fy = S(sv(0));
+    k.cy = S(sv(1));
+    return nullptr;
+  }
+};
+
 /// @brief Estimates pinhole intrinsics from an organized cloud (e.g. a PCD file without
 /// camera data) by least squares on \f$ u = f_x x/z + c_x \f$, \f$ v = f_y y/z + c_y \f$
-/// over a grid of valid points.
+/// over a grid of valid points (IntrinsicsFit).
 /// @throws std::invalid_argument when fewer than 16 valid, well-spread points exist.
 template <class Cloud>
 PinholeIntrinsics<cloud_scalar_t<Cloud>> estimate_intrinsics(const Cloud& cloud) {
   static_assert(check_cloud<Cloud>());
   using S = cloud_scalar_t<Cloud>;
-  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
-  int count = 0;
+  IntrinsicsFit fit;
   const Index W = cloud_width(cloud), H = cloud_height(cloud);
   const Index step = std::max<Index>(1, std::min(W, H) / 64);
   for (Index v = 0; v < H; v += step)
     for (Index u = 0; u < W; u += step) {
       const Vec3<S> p = cloud_point<S>(cloud, u, v);
-      if (!p.allFinite() || !(p(2) > S(0))) continue;
-      const double a = double(p(0)) / double(p(2)), b = double(p(1)) / double(p(2));
-      Au += Eigen::Vector2d(a, 1) * Eigen::RowVector2d(a, 1);
-      bu += Eigen::Vector2d(a, 1) * double(u);
-      Av += Eigen::Vector2d(b, 1) * Eigen::RowVector2d(b, 1);
-      bv += Eigen::Vector2d(b, 1) * double(v);
-      ++count;
+      if (p.allFinite() && p(2) > S(0)) fit.add(p, double(u), double(v));
     }
-  if (count < 16 || std::abs(Au.determinant()) < 1e-12 || std::abs(Av.determinant()) < 1e-12)
-    throw std::invalid_argument("abcm::perception::estimate_intrinsics: too few valid points");
-  const Eigen::Vector2d su = Au.inverse() * bu, sv = Av.inverse() * bv;
-  if (!(su(0) > 0) || !(sv(0) > 0))
-    throw std::invalid_argument("abcm::perception::estimate_intrinsics: degenerate cloud");
   PinholeIntrinsics<S> k;
-  k.fx = S(su(0));
-  k.cx = S(su(1));
-  k.fy = S(sv(0));
-  k.cy = S(sv(1));
+  if (const char* why = fit.solve(k))
+    throw std::invalid_argument(std::string("abcm::perception::estimate_intrinsics: ") + why);
   return k;
 }
 

@@ -18,6 +18,7 @@
 #include "../core/models/garment.hpp"
 #include "cloud_traits.hpp"
 #include "edges.hpp"
+#include "input_check.hpp"
 #include "registration.hpp"
 
 namespace abcm::perception {
@@ -144,6 +145,9 @@ struct OpeningDiagnostics {
   int visible_points = 0;             ///< model points on the observed surface (some camera)
   int hidden_points = 0;              ///< model points hidden behind it (every camera with depth)
   int held_points = 0;                ///< model points held by a grasp (Garment::grasp())
+  /// Consecutive frames, this one included, in which the opening had fewer than
+  /// `min_edge_points` edge points (occluded, out of view, or no edges seen).
+  int frames_without_edges = 0;
 };
 
 /// @brief Per-frame diagnostics of a Tracker.
@@ -155,6 +159,14 @@ struct FrameDiagnostics {
   int occluded_openings = 0;                ///< openings not moved by vision
   Scalar constraint_violation = Scalar(0);  ///< largest violation after the solve
   double ms_edges = 0, ms_registration = 0, ms_solve = 0, ms_total = 0;  ///< timings
+  /// What was wrong with the input and what the tracker did: TrackerFault bits, OR-ed over
+  /// the cameras (docs/reliability.md).
+  std::uint32_t faults = kFaultNone;
+  int cameras_used = 0;    ///< cameras whose clouds were used (see kNoData, kCameraMoved)
+  int frozen_frames = 0;   ///< consecutive frames, this one included, with kFrozenInput
+  int frames_dropped = 0;  ///< frames missing before this one (Tracker::set_frame_number())
+  /// Whether fault bit `f` is set.
+  bool has(TrackerFault f) const { return (faults & std::uint32_t(f)) != 0; }
 };
 
 /// @brief One camera's data for Tracker::track(): its organized cloud (camera frame) and an
@@ -163,6 +175,9 @@ template <class Cloud>
 struct CameraFrame {
   const Cloud* cloud = nullptr;           ///< width x height organized cloud (required)
   const std::uint8_t* foreign = nullptr;  ///< optional width x height mask, non-zero = other object
+  /// The mask's size when known (0 = not given: it is taken to be the cloud's). A mask of
+  /// another size is ignored (kMaskIgnored).
+  int foreign_width = 0, foreign_height = 0;
 };
 
 /// @brief Tracks every opening of a Garment (and, through its constraints, the skeleton) in
@@ -226,11 +241,20 @@ class Tracker {
   const EdgeDetector<Scalar>& edge_detector(std::size_t c = 0) const {
     return *views_.at(c).detector;
   }
-  /// Forgets the motion history (call when the garment model is re-initialised).
+  /// Forgets the motion history and the input history (previous frame, table reference,
+  /// frame number, counters; call when the garment model is re-initialised).
   void reset() {
     velocity_.resize(3, 0);
     previous_.resize(3, 0);
+    for (View& view : views_)
+      view.check.reset();
+    frozen_frames_ = 0;
+    frame_number_ = next_frame_number_ = -1;
+    no_edge_frames_.clear();
   }
+  /// @brief The sensor's number of the frame given to the next track() (optional): with it,
+  /// frames missing in between are reported (kFramesDropped, FrameDiagnostics::frames_dropped).
+  void set_frame_number(std::int64_t number) { next_frame_number_ = number; }
   /// Diagnostics of the last frame.
   const FrameDiagnostics<Scalar>& diagnostics() const { return diag_; }
   /// @brief Visibility of the points of opening `k` in the last frame, fused over the cameras
@@ -247,11 +271,16 @@ class Tracker {
   ///        With a mask, only masked pixels in front of a model point occlude it, so the
   ///        garment's own cloth never freezes an opening; without one, any surface in front
   ///        by more than `occlusion_margin` does.
+  /// @param foreign_width, foreign_height the mask's size when known (0: the cloud's); a mask
+  ///        of another size is ignored (kMaskIgnored).
+  /// Faulty input (empty or all-missing clouds, a frozen sensor, intrinsics that do not fit,
+  /// a moved camera) is reported in FrameDiagnostics::faults and survived, never thrown.
   /// @throws std::invalid_argument when the settings name more than one camera.
   template <class Cloud>
   const FrameDiagnostics<Scalar>& track(Garment<Scalar>& garment, const Cloud& cloud,
-                                        const std::uint8_t* foreign = nullptr) {
-    const CameraFrame<Cloud> frame{&cloud, foreign};
+                                        const std::uint8_t* foreign = nullptr,
+                                        int foreign_width = 0, int foreign_height = 0) {
+    const CameraFrame<Cloud> frame{&cloud, foreign, foreign_width, foreign_height};
     return track(garment, &frame, 1);
   }
 
@@ -270,13 +299,15 @@ class Tracker {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     prepare(garment);
+    check_inputs(garment, frames, count);
     predict(garment);
     for (std::size_t c = 0; c < count; ++c)
-      project_model(garment, c, *frames[c].cloud, frames[c].foreign);
+      if (views_[c].usable) project_model(garment, c, *frames[c].cloud, views_[c].mask);
     fuse_occlusion_and_visibility(garment);
     for (std::size_t c = 0; c < count; ++c) {
       View& view = views_[c];
-      view.detector->detect(*frames[c].cloud, cameras_[c].intrinsics, view.rects.data(),
+      if (!view.usable) continue;
+      view.detector->detect(*frames[c].cloud, view.intrinsics, view.rects.data(),
                             view.rects.size());
       diag_.edge_pixels += view.detector->edge_count();
     }
@@ -285,6 +316,7 @@ class Tracker {
       if (!diag_.openings[k].occluded) register_and_deform(garment, k, frames, count);
     const auto t2 = clock::now();
     solve(garment);
+    check_result(garment);
     const auto t3 = clock::now();
     const auto ms = [](auto a, auto b) {
       return std::chrono::duration<double, std::milli>(b - a).count();
@@ -301,6 +333,10 @@ class Tracker {
   // occluded and each point's visibility.
   struct View {
     std::unique_ptr<EdgeDetector<Scalar>> detector;
+    InputCheck<Scalar> check;              // this camera's input history
+    bool usable = true;                    // this frame's cloud is used
+    const std::uint8_t* mask = nullptr;    // this frame's foreign mask (null: none or ignored)
+    PinholeIntrinsics<Scalar> intrinsics;  // this frame's (fitted on kIntrinsicsMismatch)
     std::vector<PixelRect> rects;
     std::vector<char> occluded;
     std::vector<int> occluded_points;
@@ -335,6 +371,79 @@ class Tracker {
     }
   }
 
+  // Every camera's input (InputCheck): used or not, with which intrinsics and mask; the
+  // frame number; the faults into diag_. Keeps the garment's positions for check_result().
+  template <class Cloud>
+  void check_inputs(const Garment<Scalar>& garment, const CameraFrame<Cloud>* frames,
+                    std::size_t count) {
+    snapshot_ = garment.store().positions();
+    diag_.faults = kFaultNone;
+    diag_.cameras_used = 0;
+    bool frozen = count > 0;
+    for (std::size_t c = 0; c < count; ++c) {
+      View& view = views_[c];
+      const CameraFrame<Cloud>& f = frames[c];
+      const EdgeDetectorSettings<Scalar>& edges = cameras_[c].edges;
+      const InputStatus<Scalar> st = view.check.check(*f.cloud, cameras_[c].intrinsics,
+                                                      edges.use_table ? &edges.table : nullptr);
+      view.usable = st.usable;
+      view.intrinsics = st.intrinsics;
+      diag_.faults |= st.faults;
+      diag_.cameras_used += st.usable ? 1 : 0;
+      frozen = frozen && (st.faults & kFrozenInput) != 0;
+      const bool sized = f.foreign_width != 0 || f.foreign_height != 0;
+      const bool fits = !sized || (Index(f.foreign_width) == cloud_width(*f.cloud) &&
+                                   Index(f.foreign_height) == cloud_height(*f.cloud));
+      view.mask = fits ? f.foreign : nullptr;
+      if (f.foreign && !fits) diag_.faults |= kMaskIgnored;
+    }
+    frozen_frames_ = frozen ? frozen_frames_ + 1 : 0;
+    diag_.frozen_frames = frozen_frames_;
+    diag_.frames_dropped = 0;
+    if (next_frame_number_ >= 0) {
+      if (frame_number_ >= 0 && next_frame_number_ > frame_number_ + 1) {
+        diag_.frames_dropped = int(std::min<std::int64_t>(next_frame_number_ - frame_number_ - 1,
+                                                          std::numeric_limits<int>::max()));
+        diag_.faults |= kFramesDropped;
+      }
+      frame_number_ = next_frame_number_;
+      next_frame_number_ = -1;
+    }
+  }
+
+  // After the step: a non-finite model point puts the garment back as it was before the frame
+  // (kModelRestored); the runs of frames without edges per opening, and kNoEdges.
+  void check_result(Garment<Scalar>& garment) {
+    if (!garment.store().positions().allFinite()) {
+      garment.store().positions() = snapshot_;
+      diag_.faults |= kModelRestored;
+      diag_.constraint_violation = garment.max_violation();
+      velocity_.setZero();
+      for (Index k = 0; k < previous_.cols(); ++k)
+        previous_.col(k) = garment.opening_center(k);
+    }
+    const std::size_t n = diag_.openings.size();
+    if (no_edge_frames_.size() != n) no_edge_frames_.assign(n, 0);
+    bool any_edges = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      OpeningDiagnostics<Scalar>& od = diag_.openings[k];
+      const bool edges = od.edge_points >= settings_.min_edge_points;
+      no_edge_frames_[k] = edges ? 0 : no_edge_frames_[k] + 1;
+      od.frames_without_edges = no_edge_frames_[k];
+      any_edges = any_edges || edges;
+    }
+    if (!any_edges && n > 0) diag_.faults |= kNoEdges;
+  }
+
+  // (u, v) rounded to the pixel (ui, vi), when that lies at least r pixels inside a W x H
+  // image (far-away projections are rejected before rounding, which would overflow).
+  static bool pixel_in_image(Scalar u, Scalar v, int W, int H, int r, int& ui, int& vi) {
+    if (!(std::abs(u) < Scalar(1e7) && std::abs(v) < Scalar(1e7))) return false;
+    ui = int(std::lround(u));
+    vi = int(std::lround(v));
+    return ui - r >= 0 && vi - r >= 0 && ui + r < W && vi + r < H;
+  }
+
   // 0. constant-velocity prediction
   void predict(Garment<Scalar>& garment) const {
     if (!(settings_.prediction > Scalar(0))) return;
@@ -349,7 +458,7 @@ class Tracker {
   void project_model(const Garment<Scalar>& garment, std::size_t c, const Cloud& cloud,
                      const std::uint8_t* foreign) {
     View& view = views_[c];
-    const auto& K = cameras_[c].intrinsics;
+    const auto& K = view.intrinsics;
     const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud));
     for (std::size_t k = 0; k < view.rects.size(); ++k) {
       const auto P = garment.opening(Index(k)).component.points(garment.store());
@@ -365,9 +474,10 @@ class Tracker {
         vmin = std::min(vmin, v);
         vmax = std::max(vmax, v);
         zmin = std::min(zmin, pc(2));
-        const int ui = int(std::lround(u)), vi = int(std::lround(v));
-        if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
-        const Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
+        int ui, vi;
+        if (!pixel_in_image(u, v, W, H, 0, ui, vi)) continue;
+        Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
+        if (!std::isfinite(zo)) zo = std::numeric_limits<Scalar>::quiet_NaN();  // Inf: no depth
         if (zo > Scalar(0)) {  // NaN (no depth) leaves the point Unknown
           view.visibility[k][std::size_t(i)] =
               zo < pc(2) - settings_.visibility_margin   ? PointVisibility::Hidden
@@ -398,8 +508,9 @@ class Tracker {
   void fuse_occlusion_and_visibility(const Garment<Scalar>& garment) {
     for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
       OpeningDiagnostics<Scalar>& od = diag_.openings[k];
-      od.occluded = true;
+      od.occluded = diag_.cameras_used > 0;  // by every camera used
       for (const View& view : views_) {
+        if (!view.usable) continue;
         od.occluded = od.occluded && view.occluded[k];
         od.occluded_points += view.occluded_points[k];
       }
@@ -408,6 +519,7 @@ class Tracker {
       for (std::size_t i = 0; i < visibility_[k].size(); ++i) {
         PointVisibility best = PointVisibility::Unknown;
         for (const View& view : views_) {
+          if (!view.usable) continue;
           const PointVisibility v = view.visibility[k][i];
           if (rank(v) > rank(best)) best = v;
         }
@@ -454,6 +566,7 @@ class Tracker {
     }
     if (settings_.free_space_margin > Scalar(0))
       for (std::size_t c = 0; c < count; ++c) {
+        if (!views_[c].usable) continue;
         // only points without edges of their own: an edge is positive evidence
         od.free_space_moved +=
             free_space_step(c, P, *frames[c].cloud, voronoi_ran ? voronoi_.counts.data() : nullptr);
@@ -468,10 +581,10 @@ class Tracker {
   // are skipped. Returns their number.
   template <class DP, class Cloud>
   int gather_edges(const Eigen::MatrixBase<DP>& P, std::size_t k,
-                   const CameraFrame<Cloud>* frames) {
+                   const CameraFrame<Cloud>* /* frames: their masks are views_[c].mask */) {
     const Scalar range2 = settings_.range * settings_.range;
     const auto usable = [&](std::size_t c, std::int32_t pixel) {
-      const std::uint8_t* mask = frames[c].foreign;
+      const std::uint8_t* mask = views_[c].mask;
       if (!mask || settings_.foreign_edge_margin < 0) return true;
       const int W = int(views_[c].detector->width()), H = int(views_[c].detector->height());
       const int x = int(pixel % W), y = int(pixel / W), r = settings_.foreign_edge_margin;
@@ -483,7 +596,7 @@ class Tracker {
     // first pass: count in range, to pick a regular subsample stride
     std::size_t in_range = 0;
     for (std::size_t c = 0; c < views_.size(); ++c) {
-      if (views_[c].occluded[k]) continue;
+      if (!views_[c].usable || views_[c].occluded[k]) continue;
       const EdgeDetector<Scalar>& det = *views_[c].detector;
       const std::int32_t* px = det.edges(k);
       for (std::size_t e = 0, n = det.edge_count(k); e < n; ++e)
@@ -494,7 +607,7 @@ class Tracker {
     std::size_t seen = 0;
     int m = 0;
     for (std::size_t c = 0; c < views_.size() && m < settings_.max_edge_points; ++c) {
-      if (views_[c].occluded[k]) continue;
+      if (!views_[c].usable || views_[c].occluded[k]) continue;
       const EdgeDetector<Scalar>& det = *views_[c].detector;
       const std::int32_t* px = det.edges(k);
       for (std::size_t e = 0, n = det.edge_count(k); e < n && m < settings_.max_edge_points; ++e) {
@@ -630,7 +743,7 @@ class Tracker {
   template <class DP, class Cloud>
   int free_space_step(std::size_t c, Eigen::MatrixBase<DP>& P, const Cloud& cloud,
                       const int* edge_counts) const {
-    const auto& K = cameras_[c].intrinsics;
+    const auto& K = views_[c].intrinsics;
     const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)),
               r = settings_.free_space_window;
     int moved = 0;
@@ -638,16 +751,16 @@ class Tracker {
       if (edge_counts && edge_counts[i] > 0) continue;
       const Vec3<Scalar> pc = to_camera(c, P.col(i));
       Scalar u, v;
-      if (!K.project(pc, u, v)) continue;
-      const int ui = int(std::lround(u)), vi = int(std::lround(v));
-      if (ui - r < 0 || vi - r < 0 || ui + r >= W || vi + r >= H) continue;
+      int ui, vi;
+      if (!K.project(pc, u, v) || !pixel_in_image(u, v, W, H, r, ui, vi)) continue;
       // the nearest surface seen around the projection; any missing or nearer pixel vetoes
       Scalar nearest = std::numeric_limits<Scalar>::infinity();
       bool through = true;
       for (int y = vi - r; y <= vi + r && through; ++y)
         for (int x = ui - r; x <= ui + r; ++x) {
           const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
-          if (!(z > pc(2) + settings_.free_space_margin)) {  // NaN (no depth) vetoes too
+          // NaN (no depth) vetoes too, and so does an infinite depth
+          if (!(z > pc(2) + settings_.free_space_margin) || !std::isfinite(z)) {
             through = false;
             break;
           }
@@ -662,6 +775,10 @@ class Tracker {
   }
 
   TrackerSettings<Scalar> settings_;
+  std::int64_t frame_number_ = -1, next_frame_number_ = -1;  // set_frame_number()
+  int frozen_frames_ = 0;
+  std::vector<int> no_edge_frames_;  // per opening: OpeningDiagnostics::frames_without_edges
+  Points3<Scalar> snapshot_;         // the garment's positions before this frame
   std::vector<TrackerCamera<Scalar>> cameras_;  // camera 0 from the settings' fields, then more
   std::vector<View> views_;                     // one per camera
   std::vector<std::vector<PointVisibility>> visibility_;  // per opening and point, fused
