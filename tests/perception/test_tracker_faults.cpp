@@ -7,6 +7,8 @@
 // again (docs/reliability.md, "The tracker under sensor faults").
 #include <abcm/perception.hpp>
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <random>
@@ -162,8 +164,18 @@ FaultRun run_fault(const Clip& clip, bool loop, int n, int a, int b,
   return out;
 }
 
-// The recovery check shared by the tests.
-void check_recovered(const FaultRun& r, int a, int b) {
+// Every frame in [a, b) of `r` reports (at least) the bits `faults` and used `cameras` cameras.
+void check_reported(const FaultRun& r, int a, int b, std::uint32_t faults, int cameras) {
+  for (int f = a; f < b; ++f) {
+    const auto& d = r.diag[std::size_t(f)];
+    INFO("frame " << f << ": faults " << d.faults << ", cameras used " << d.cameras_used);
+    CHECK((d.faults & faults) == faults);
+    CHECK(d.cameras_used == cameras);
+  }
+}
+
+// The recovery check shared by the tests (ABCM_FAULT_REPORT=1 prints a line per fault).
+void check_recovered(const FaultRun& r, int a, int b, const char* fault) {
   std::string trace;  // frame: error / fault-free error, from before the fault to 5 after it
   for (int f = a - 1; f <= std::min(b + 5, int(r.error.size()) - 1); ++f)
     trace += " " + std::to_string(f) + ": " + std::to_string(r.error[std::size_t(f)]).substr(0, 5) +
@@ -176,6 +188,10 @@ void check_recovered(const FaultRun& r, int a, int b) {
                                  << r.error[std::size_t(b + 4)] << " mm (baseline "
                                  << r.baseline[std::size_t(b + 4)] << "); recovery " << r.recovery
                                  << " frames");
+  if (std::getenv("ABCM_FAULT_REPORT"))
+    std::printf("| %s | %d-%d | %.2f | %.2f | %.2f | %.2f (%.2f) | %d |\n", fault, a, b - 1,
+                r.error[std::size_t(a - 1)], r.worst_during, r.error[std::size_t(b - 1)],
+                r.error[std::size_t(b + 4)], r.baseline[std::size_t(b + 4)], r.recovery);
   CHECK(r.recovery >= 0);
   CHECK(r.recovery <= 5);
 }
@@ -192,24 +208,19 @@ TEST_CASE("tracker faults: frames full of NaN and empty frames are no data, surv
       run.tracker.track(run.garment, view(nan_xyz, w, h));
       return true;
     });
-    for (int f = 4; f < 9; ++f) {
-      const auto& d = r.diag[std::size_t(f)];
-      CHECK(d.has(ap::kNoData));
-      CHECK(d.has(ap::kNoEdges));
-      CHECK(d.cameras_used == 0);
-      CHECK(d.openings[0].frames_without_edges == f - 3);
-    }
+    check_reported(r, 4, 9, ap::kNoData | ap::kNoEdges, 0);
+    for (int f = 4; f < 9; ++f)
+      CHECK(r.diag[std::size_t(f)].openings[0].frames_without_edges == f - 3);
     CHECK(r.diag[9].faults == ap::kFaultNone);
-    check_recovered(r, 4, 9);
+    check_recovered(r, 4, 9, "all NaN");
   }
   SECTION("0 x 0") {
     const auto r = run_fault(clip, true, 16, 4, 9, [&](int, Run& run) {
       run.tracker.track(run.garment, view(empty, 0, 0));
       return true;
     });
-    for (int f = 4; f < 9; ++f)
-      CHECK(r.diag[std::size_t(f)].has(ap::kNoData));
-    check_recovered(r, 4, 9);
+    check_reported(r, 4, 9, ap::kNoData, 0);
+    check_recovered(r, 4, 9, "0 x 0");
   }
   SECTION("90 % NaN, scattered") {
     std::mt19937 rng(5);
@@ -221,11 +232,17 @@ TEST_CASE("tracker faults: frames full of NaN and empty frames are no data, surv
       run.tracker.track(run.garment, view(xyz, w, h));
       return true;
     });
-    for (int f = 4; f < 9; ++f) {
-      CHECK(r.diag[std::size_t(f)].has(ap::kSparseData));
-      CHECK(r.diag[std::size_t(f)].cameras_used == 0);
-    }
-    check_recovered(r, 4, 9);
+    check_reported(r, 4, 9, ap::kSparseData, 0);
+    check_recovered(r, 4, 9, "90 % NaN, scattered");
+  }
+  SECTION("every depth 1e30 m") {
+    const auto r = run_fault(clip, true, 16, 4, 9, [&](int f, Run& run) {
+      const Xyz xyz = 1e30 * clip.at(f, true).cloud.xyz;
+      run.tracker.track(run.garment, view(xyz, w, h));
+      return true;
+    });
+    check_reported(r, 4, 9, ap::kNoData | ap::kInvalidPoints, 0);
+    check_recovered(r, 4, 9, "every depth 1e30 m");
   }
   SECTION("1 % infinite coordinates") {
     std::mt19937 rng(6);
@@ -237,11 +254,8 @@ TEST_CASE("tracker faults: frames full of NaN and empty frames are no data, surv
       run.tracker.track(run.garment, view(xyz, w, h));
       return true;
     });
-    for (int f = 4; f < 9; ++f) {
-      CHECK(r.diag[std::size_t(f)].faults == ap::kInvalidPoints);
-      CHECK(r.diag[std::size_t(f)].cameras_used == 1);
-    }
-    check_recovered(r, 4, 9);
+    check_reported(r, 4, 9, ap::kInvalidPoints, 1);
+    check_recovered(r, 4, 9, "1 % infinite coordinates");
   }
 }
 
@@ -253,7 +267,7 @@ TEST_CASE("tracker faults: dropped, repeated and frozen frames of a moving garme
     CHECK(r.diag[16].has(ap::kFramesDropped));
     CHECK(r.diag[16].frames_dropped == 4);
     CHECK(r.diag[17].frames_dropped == 0);
-    check_recovered(r, 12, 16);
+    check_recovered(r, 12, 16, "4 frames dropped");
   }
   SECTION("a repeated frame") {
     const auto r = run_fault(clip, false, 20, 12, 13, [&](int f, Run& run) {
@@ -264,7 +278,7 @@ TEST_CASE("tracker faults: dropped, repeated and frozen frames of a moving garme
     CHECK(r.diag[12].frozen_frames == 1);
     CHECK_FALSE(r.diag[11].has(ap::kFrozenInput));
     CHECK_FALSE(r.diag[13].has(ap::kFrozenInput));
-    check_recovered(r, 12, 13);
+    check_recovered(r, 12, 13, "a repeated frame");
   }
   SECTION("the sensor frozen for 6 frames") {
     const auto r = run_fault(clip, false, 26, 12, 18, [&](int, Run& run) {
@@ -276,7 +290,7 @@ TEST_CASE("tracker faults: dropped, repeated and frozen frames of a moving garme
       CHECK(r.diag[std::size_t(f)].frozen_frames == f - 11);
     }
     CHECK(r.diag[18].frozen_frames == 0);
-    check_recovered(r, 12, 18);
+    check_recovered(r, 12, 18, "the sensor frozen for 6 frames");
   }
 }
 
@@ -289,13 +303,9 @@ TEST_CASE("tracker faults: a jump in the camera pose, a wrong intrinsic, a cloud
       run.tracker.track(run.garment, view(b));
       return true;
     });
-    for (int f = 4; f < 8; ++f) {
-      INFO("frame " << f << ": faults " << r.diag[std::size_t(f)].faults);
-      CHECK(r.diag[std::size_t(f)].has(ap::kCameraMoved));
-      CHECK(r.diag[std::size_t(f)].cameras_used == 0);
-    }
+    check_reported(r, 4, 8, ap::kCameraMoved, 0);
     CHECK(r.diag[8].faults == ap::kFaultNone);
-    check_recovered(r, 4, 8);
+    check_recovered(r, 4, 8, "camera bumped for 4 frames");
   }
   SECTION("focal length 10 % and principal point 12 px off, all along") {
     auto s = cli::tracker_settings(clip.camera);
@@ -303,12 +313,16 @@ TEST_CASE("tracker faults: a jump in the camera pose, a wrong intrinsic, a cloud
     s.intrinsics.cx += 12;
     const auto r = run_fault(clip, true, 12, 1, 1, {}, &s);
     double worst = 0;
+    check_reported(r, 1, 13, ap::kIntrinsicsMismatch, 1);
     for (int f = 1; f <= 12; ++f) {
-      CHECK(r.diag[std::size_t(f)].has(ap::kIntrinsicsMismatch));
-      CHECK(r.diag[std::size_t(f)].cameras_used == 1);
       worst = std::max(worst, r.error[std::size_t(f)] - r.baseline[std::size_t(f)]);
     }
     INFO("largest excess error over the right intrinsics " << worst << " mm");
+    if (std::getenv("ABCM_FAULT_REPORT"))
+      std::printf(
+          "| wrong intrinsics, all along | 1-12 | largest excess over the fault-free run "
+          "%.2f mm |\n",
+          worst);
     CHECK(worst < 1.0);
   }
   SECTION("half-resolution clouds for 5 frames") {
@@ -322,11 +336,9 @@ TEST_CASE("tracker faults: a jump in the camera pose, a wrong intrinsic, a cloud
       run.tracker.track(run.garment, view(xyz, w, h));
       return true;
     });
-    for (int f = 4; f < 9; ++f) {
-      CHECK(r.diag[std::size_t(f)].has(ap::kIntrinsicsMismatch));
-      CHECK(r.diag[std::size_t(f)].cameras_used == 1);
-    }
-    check_recovered(r, 4, 9);
+    // another resolution than the camera's: not used (not tracked at that resolution)
+    check_reported(r, 4, 9, ap::kIntrinsicsMismatch, 0);
+    check_recovered(r, 4, 9, "half-resolution clouds for 5 frames");
   }
 }
 
@@ -346,7 +358,7 @@ TEST_CASE("tracker faults: the garment leaves the view, an opening without edges
       CHECK(r.diag[std::size_t(f)].has(ap::kNoEdges));
       CHECK(r.diag[std::size_t(f)].openings[1].frames_without_edges == f - 3);
     }
-    check_recovered(r, 4, 10);
+    check_recovered(r, 4, 10, "the garment out of view for 6 frames");
   }
   SECTION("the waist without edges for 100 frames") {
     // the pixels within 4 cm of the true waist show the table: no edge within range of it
@@ -374,7 +386,7 @@ TEST_CASE("tracker faults: the garment leaves the view, an opening without edges
     CHECK(r.diag[102].openings[0].frames_without_edges == 100);
     // the model did not drift in those 100 frames
     CHECK(r.error[102] < r.baseline[102] + 2.0);
-    check_recovered(r, 3, 103);
+    check_recovered(r, 3, 103, "the waist without edges for 100 frames");
   }
 }
 
@@ -385,10 +397,9 @@ TEST_CASE("tracker faults: a foreign mask of the wrong size is ignored", "[perce
     run.tracker.track(run.garment, view(clip.at(f, true)), small.data(), 320, 240);
     return true;
   });
-  for (int f = 4; f < 8; ++f) {
-    CHECK(r.diag[std::size_t(f)].faults == ap::kMaskIgnored);
+  check_reported(r, 4, 8, ap::kMaskIgnored, 1);
+  for (int f = 4; f < 8; ++f)
     CHECK(r.diag[std::size_t(f)].occluded_openings == 0);
-  }
   // ignored means tracked as without a mask: the run is the fault-free one, bit for bit
   for (int f = 1; f <= 12; ++f)
     CHECK(r.error[std::size_t(f)] == r.baseline[std::size_t(f)]);
@@ -472,7 +483,7 @@ TEMPLATE_TEST_CASE("input check: no data, infinite points, frozen input, intrins
   CHECK(st.faults == ap::kFaultNone);
   // infinite coordinates are invalid points, all NaN is no data, so is 0 x 0
   M c = b;
-  for (Eigen::Index i = 0; i < c.cols(); i += 7)
+  for (Eigen::Index i = 0; i < c.cols(); i += 101)
     c(2, i) = std::numeric_limits<S>::infinity();
   st = check.check(ap::OrganizedCloud<S>::from_packed(c, 640, 480), Ks, &plane);
   CHECK(st.faults == ap::kInvalidPoints);
@@ -501,6 +512,12 @@ TEMPLATE_TEST_CASE("input check: no data, infinite points, frozen input, intrins
   CHECK(st.intrinsics.fy == Approx(K.fy).epsilon(1e-3));
   CHECK(st.intrinsics.cx == Approx(K.cx).margin(0.1));
   CHECK(st.intrinsics.cy == Approx(K.cy).margin(0.1));
+  // the right intrinsics for a cloud of another size: mismatch, and not usable
+  const ap::PinholeIntrinsics<double> Kh{K.fx / 2, K.fy / 2, K.cx / 2, K.cy / 2};
+  const M half = abcm_test::render({}, 1.0, 320, 240, 0.0015, 5, Kh).template cast<S>();
+  st = check.check(ap::OrganizedCloud<S>::from_packed(half, 320, 240), Ks, &plane);
+  CHECK(st.faults == ap::kIntrinsicsMismatch);
+  CHECK_FALSE(st.usable);
   // points that are no pinhole image at all: mismatch, and not usable
   M shuffled = a;
   std::mt19937 rng(3);

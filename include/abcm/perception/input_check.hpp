@@ -27,7 +27,8 @@ enum TrackerFault : std::uint32_t {
   /// frame (no edges, no visibility, no free-space step); with no camera left, the model is
   /// moved only by the constraints (and grasps).
   kNoData = 1u << 0,
-  /// Points with an infinite coordinate, or NaN x or y with a depth: treated as missing.
+  /// Points with an infinite coordinate, NaN x or y with a depth, or a depth beyond
+  /// InputCheck::kMaxDepth: treated as missing.
   kInvalidPoints = 1u << 1,
   /// The missing depth is scattered all over the frame (most valid points have a missing
   /// neighbour: a failing sensor, interference), so every hole would be a depth edge: that
@@ -37,9 +38,11 @@ enum TrackerFault : std::uint32_t {
   /// tracked as usual (the same data again is no new evidence, and no harm);
   /// FrameDiagnostics::frozen_frames counts how long it lasts.
   kFrozenInput = 1u << 2,
-  /// The points do not project onto their own pixels with the camera's intrinsics (a wrong
-  /// intrinsic, a cloud of another resolution): the intrinsics fitted to the cloud
-  /// (IntrinsicsFit) are used in this frame; when none fit, the camera is not used.
+  /// The points do not project onto their own pixels with the camera's intrinsics. A wrong
+  /// intrinsic (a cloud of the size of the camera's first one): the intrinsics fitted to the
+  /// cloud (IntrinsicsFit) are used in this frame, and when none fit the camera is not used.
+  /// A cloud of another size than the camera's first (another resolution, a crop): the
+  /// camera is not used in this frame.
   kIntrinsicsMismatch = 1u << 3,
   /// With a table plane (EdgeDetectorSettings::use_table), far fewer points lie on it than in
   /// the camera's first frame: the camera is not where its pose says (bumped, moved); it is
@@ -103,6 +106,9 @@ struct InputStatus {
 template <class Scalar>
 class InputCheck {
  public:
+  /// Depth (m) beyond which a point is invalid: no depth sensor measures that far, and the
+  /// free-space step would move model points there.
+  static constexpr double kMaxDepth = 100.0;
   /// Mean reprojection error (pixels) above which the intrinsics do not fit the cloud.
   static constexpr double kReprojectionTolerance = 1.0;
   /// A sample within this distance (m) of the calibrated table plane is on the table.
@@ -118,6 +124,7 @@ class InputCheck {
   /// Forgets the previous frame and the table reference.
   void reset() {
     has_previous_ = false;
+    width_ = height_ = -1;
     table_reference_ = Scalar(-1);
   }
 
@@ -150,9 +157,8 @@ class InputCheck {
         frozen = frozen && (z == previous_[i] || (z != z && previous_[i] != previous_[i]));
         previous_[i] = z;
         ++st.samples;
-        if (!p.allFinite()) {
-          if (std::isinf(p(0)) || std::isinf(p(1)) || std::isinf(z) || z == z)
-            st.faults |= kInvalidPoints;
+        if (!p.allFinite() || !(z < Scalar(kMaxDepth))) {
+          if (std::isinf(p(0)) || std::isinf(p(1)) || z == z) st.faults |= kInvalidPoints;
           continue;
         }
         if (!(z > Scalar(0))) continue;
@@ -179,9 +185,13 @@ class InputCheck {
       return st;
     }
     st.reprojection_px = Scalar(error / st.valid);
+    if (width_ < 0) {  // the camera's size
+      width_ = W;
+      height_ = H;
+    }
     if (!(error / st.valid <= kReprojectionTolerance)) {
       st.faults |= kIntrinsicsMismatch;
-      st.usable = fit.solve(st.intrinsics) == nullptr &&
+      st.usable = W == width_ && H == height_ && fit.solve(st.intrinsics) == nullptr &&
                   refit_error(cloud, st.intrinsics, su, sv) <= kReprojectionTolerance;
       if (!st.usable) return st;
     }
@@ -198,7 +208,9 @@ class InputCheck {
   }
 
  private:
-  static bool valid(const Vec3<Scalar>& p) { return p.allFinite() && p(2) > Scalar(0); }
+  static bool valid(const Vec3<Scalar>& p) {
+    return p.allFinite() && p(2) > Scalar(0) && p(2) < Scalar(kMaxDepth);
+  }
 
   template <class DP>
   static double pixel_error(const PinholeIntrinsics<Scalar>& K, const Eigen::MatrixBase<DP>& p,
@@ -213,19 +225,20 @@ class InputCheck {
   static double refit_error(const Cloud& cloud, const PinholeIntrinsics<Scalar>& K, Index su,
                             Index sv) {
     double error = 0;
-    int valid = 0;
+    int count = 0;
     for (Index v = 0; v < cloud_height(cloud); v += sv)
       for (Index u = 0; u < cloud_width(cloud); u += su) {
         const Vec3<Scalar> p = cloud_point<Scalar>(cloud, u, v);
         if (!valid(p)) continue;
         error += pixel_error(K, p, u, v);
-        ++valid;
+        ++count;
       }
-    return valid ? error / valid : 1e9;
+    return count ? error / count : 1e9;
   }
 
   std::vector<Scalar> previous_;  // z of the last frame's samples
   bool has_previous_ = false;
+  Index width_ = -1, height_ = -1;  // of the first cloud with data
   Scalar table_reference_ = Scalar(-1);
 };
 

@@ -477,7 +477,7 @@ class Tracker {
         int ui, vi;
         if (!pixel_in_image(u, v, W, H, 0, ui, vi)) continue;
         Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
-        if (!std::isfinite(zo)) zo = std::numeric_limits<Scalar>::quiet_NaN();  // Inf: no depth
+        if (!(std::abs(zo) < kMaxDepth)) zo = std::numeric_limits<Scalar>::quiet_NaN();  // no depth
         if (zo > Scalar(0)) {  // NaN (no depth) leaves the point Unknown
           view.visibility[k][std::size_t(i)] =
               zo < pc(2) - settings_.visibility_margin   ? PointVisibility::Hidden
@@ -759,8 +759,8 @@ class Tracker {
       for (int y = vi - r; y <= vi + r && through; ++y)
         for (int x = ui - r; x <= ui + r; ++x) {
           const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
-          // NaN (no depth) vetoes too, and so does an infinite depth
-          if (!(z > pc(2) + settings_.free_space_margin) || !std::isfinite(z)) {
+          // NaN (no depth) vetoes too, and so does a depth beyond kMaxDepth (Inf, garbage)
+          if (!(z > pc(2) + settings_.free_space_margin) || !(z < kMaxDepth)) {
             through = false;
             break;
           }
@@ -774,6 +774,7 @@ class Tracker {
     return moved;
   }
 
+  static constexpr Scalar kMaxDepth = Scalar(InputCheck<Scalar>::kMaxDepth);
   TrackerSettings<Scalar> settings_;
   std::int64_t frame_number_ = -1, next_frame_number_ = -1;  // set_frame_number()
   int frozen_frames_ = 0;
