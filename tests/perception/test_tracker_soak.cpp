@@ -94,7 +94,9 @@ Soak soak(int frames, int threads) {
   for (const auto& f : loop.frames)
     clouds.push_back(Cloud::from_packed(f.cloud.xyz, f.cloud.width, f.cloud.height));
   Soak s;
-  s.hash.reserve(std::size_t(frames));
+  s.hash.assign(std::size_t(frames), 0);  // written now: its pages count before frame 1
+  s.loop_error.reserve(std::size_t(frames) / loop.order.size() + 1);
+  s.loop_violation.reserve(s.loop_error.capacity());
   double violation = 0;  // this loop's largest
   std::uint64_t h = 1469598103934665603ULL;
   const auto t0 = std::chrono::steady_clock::now();
@@ -111,7 +113,7 @@ Soak soak(int frames, int threads) {
     violation = std::max(violation, double(d.constraint_violation));
     s.faults |= d.faults;
     h = fnv(h, x);
-    s.hash.push_back(h);
+    s.hash[std::size_t(i)] = h;
     if (i > 0) s.allocations_after_first += abcm_test::allocation_count() - before;
     if (i == 0) s.rss_first = rss_kb();
     if ((std::size_t(i) + 1) % period == 0) {  // the end of a loop: frame 2, garment down
