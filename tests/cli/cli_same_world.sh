@@ -15,9 +15,9 @@ frames=41  # frames 0..40
 "$abcm" track --garment pants --scenario dress --seed 11 --frames $((frames - 1)) \
   --out "$work/metrics.json" >"$work/track.log"
 # true S per opening and frame: ground_truth.json has frames 0..40, metrics.json 1..40
-grep -o '"opening_size": [-0-9.e]*' "$work/sim/ground_truth.json" | sed 's/.*: //' | tail -n +4 \
+grep -o '"opening_size": [-0-9.e][-0-9.e]*' "$work/sim/ground_truth.json" | sed 's/.*: //' | tail -n +4 \
   >"$work/sim_s"
-grep -o '"s_true": [-0-9.e]*' "$work/metrics.json" | sed 's/.*: //' >"$work/track_s"
+grep -o '"s_true": [-0-9.e][-0-9.e]*' "$work/metrics.json" | sed 's/.*: //' >"$work/track_s"
 n=$(wc -l <"$work/track_s")
 if [ "$n" -ne $(((frames - 1) * 3)) ] || ! cmp -s "$work/sim_s" "$work/track_s"; then
   echo "FAIL: the true S of abcm sim and abcm track differ ($n values):"
