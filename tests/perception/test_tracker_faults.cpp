@@ -164,6 +164,16 @@ FaultRun run_fault(const Clip& clip, bool loop, int n, int a, int b,
   return out;
 }
 
+// run_fault() on the still scene with frames [a, b) replaced by the w x h cloud make(f).
+FaultRun run_cloud_fault(const Clip& clip, int n, int a, int b, const std::function<Xyz(int)>& make,
+                         int w, int h) {
+  return run_fault(clip, true, n, a, b, [&](int f, Run& run) {
+    const Xyz xyz = make(f);
+    run.tracker.track(run.garment, view(xyz, w, h));
+    return true;
+  });
+}
+
 // Every frame in [a, b) of `r` reports (at least) the bits `faults` and used `cameras` cameras.
 void check_reported(const FaultRun& r, int a, int b, std::uint32_t faults, int cameras) {
   for (int f = a; f < b; ++f) {
@@ -204,10 +214,8 @@ TEST_CASE("tracker faults: frames full of NaN and empty frames are no data, surv
   const int w = int(clip.frames[0].cloud.width), h = int(clip.frames[0].cloud.height);
   const Xyz nan_xyz = Xyz::Constant(3, Eigen::Index(w) * h, kNaN), empty(3, 0);
   SECTION("all NaN") {
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int, Run& run) {
-      run.tracker.track(run.garment, view(nan_xyz, w, h));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9, [&](int) { return nan_xyz; }, w, h);
     check_reported(r, 4, 9, ap::kNoData | ap::kNoEdges, 0);
     for (int f = 4; f < 9; ++f)
       CHECK(r.diag[std::size_t(f)].openings[0].frames_without_edges == f - 3);
@@ -215,45 +223,44 @@ TEST_CASE("tracker faults: frames full of NaN and empty frames are no data, surv
     check_recovered(r, 4, 9, "all NaN");
   }
   SECTION("0 x 0") {
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int, Run& run) {
-      run.tracker.track(run.garment, view(empty, 0, 0));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9, [&](int) { return empty; }, 0, 0);
     check_reported(r, 4, 9, ap::kNoData, 0);
     check_recovered(r, 4, 9, "0 x 0");
   }
   SECTION("90 % NaN, scattered") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(0, 1);
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int f, Run& run) {
-      Xyz xyz = clip.at(f, true).cloud.xyz;
-      for (Eigen::Index i = 0; i < xyz.cols(); ++i)
-        if (u(rng) < 0.9) xyz.col(i).setConstant(kNaN);
-      run.tracker.track(run.garment, view(xyz, w, h));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9,
+        [&](int f) {
+          Xyz xyz = clip.at(f, true).cloud.xyz;
+          for (Eigen::Index i = 0; i < xyz.cols(); ++i)
+            if (u(rng) < 0.9) xyz.col(i).setConstant(kNaN);
+          return xyz;
+        },
+        w, h);
     check_reported(r, 4, 9, ap::kSparseData, 0);
     check_recovered(r, 4, 9, "90 % NaN, scattered");
   }
   SECTION("every depth 1e30 m") {
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int f, Run& run) {
-      const Xyz xyz = 1e30 * clip.at(f, true).cloud.xyz;
-      run.tracker.track(run.garment, view(xyz, w, h));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9, [&](int f) { return Xyz(1e30 * clip.at(f, true).cloud.xyz); }, w, h);
     check_reported(r, 4, 9, ap::kNoData | ap::kInvalidPoints, 0);
     check_recovered(r, 4, 9, "every depth 1e30 m");
   }
   SECTION("1 % infinite coordinates") {
     std::mt19937 rng(6);
     std::uniform_real_distribution<double> u(0, 1);
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int f, Run& run) {
-      Xyz xyz = clip.at(f, true).cloud.xyz;
-      for (Eigen::Index i = 0; i < xyz.cols(); ++i)
-        if (u(rng) < 0.01) xyz(i % 3, i) = (i % 2 ? 1 : -1) * HUGE_VAL;
-      run.tracker.track(run.garment, view(xyz, w, h));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9,
+        [&](int f) {
+          Xyz xyz = clip.at(f, true).cloud.xyz;
+          for (Eigen::Index i = 0; i < xyz.cols(); ++i)
+            if (u(rng) < 0.01) xyz(i % 3, i) = (i % 2 ? 1 : -1) * HUGE_VAL;
+          return xyz;
+        },
+        w, h);
     check_reported(r, 4, 9, ap::kInvalidPoints, 1);
     check_recovered(r, 4, 9, "1 % infinite coordinates");
   }
@@ -326,16 +333,18 @@ TEST_CASE("tracker faults: a jump in the camera pose, a wrong intrinsic, a cloud
     CHECK(worst < 1.0);
   }
   SECTION("half-resolution clouds for 5 frames") {
-    const auto r = run_fault(clip, true, 16, 4, 9, [&](int f, Run& run) {
-      const auto& c = clip.at(f, true).cloud;
-      const int w = int(c.width) / 2, h = int(c.height) / 2;
-      Xyz xyz(3, Eigen::Index(w) * h);
-      for (int v = 0; v < h; ++v)
-        for (int u = 0; u < w; ++u)
-          xyz.col(Eigen::Index(v) * w + u) = c.xyz.col(Eigen::Index(2 * v) * c.width + 2 * u);
-      run.tracker.track(run.garment, view(xyz, w, h));
-      return true;
-    });
+    const int w = int(clip.frames[0].cloud.width) / 2, h = int(clip.frames[0].cloud.height) / 2;
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 9,
+        [&](int f) {
+          const auto& c = clip.at(f, true).cloud;
+          Xyz xyz(3, Eigen::Index(w) * h);
+          for (int v = 0; v < h; ++v)
+            for (int u = 0; u < w; ++u)
+              xyz.col(Eigen::Index(v) * w + u) = c.xyz.col(Eigen::Index(2 * v) * c.width + 2 * u);
+          return xyz;
+        },
+        w, h);
     // another resolution than the camera's: not used (not tracked at that resolution)
     check_reported(r, 4, 9, ap::kIntrinsicsMismatch, 0);
     check_recovered(r, 4, 9, "half-resolution clouds for 5 frames");
@@ -345,15 +354,17 @@ TEST_CASE("tracker faults: a jump in the camera pose, a wrong intrinsic, a cloud
 TEST_CASE("tracker faults: the garment leaves the view, an opening without edges for 100 frames",
           "[perception][faults]") {
   const Clip& clip = flat_clip();
+  const int w = int(clip.frames[0].cloud.width), h = int(clip.frames[0].cloud.height);
   SECTION("the garment out of view for 6 frames") {
-    const auto r = run_fault(clip, true, 16, 4, 10, [&](int f, Run& run) {
-      const auto& frame = clip.at(f, true);
-      const Xyz xyz = with_table(frame, clip.camera, [&](int u, int v, const Eigen::Vector3d&) {
-        return frame.label(u, v) == sim::kLabelGarment;
-      });
-      run.tracker.track(run.garment, view(xyz, int(frame.cloud.width), int(frame.cloud.height)));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 16, 4, 10,
+        [&](int f) {
+          const auto& frame = clip.at(f, true);
+          return with_table(frame, clip.camera, [&](int u, int v, const Eigen::Vector3d&) {
+            return frame.label(u, v) == sim::kLabelGarment;
+          });
+        },
+        w, h);
     for (int f = 4; f < 10; ++f) {
       CHECK(r.diag[std::size_t(f)].has(ap::kNoEdges));
       CHECK(r.diag[std::size_t(f)].openings[1].frames_without_edges == f - 3);
@@ -371,12 +382,9 @@ TEST_CASE("tracker faults: the garment leaves the view, an opening without edges
         return ((loop.colwise() - p).colwise().norm().minCoeff() < 0.04);
       }));
     }
-    const auto r = run_fault(clip, true, 110, 3, 103, [&](int f, Run& run) {
-      const auto& frame = clip.at(f, true);
-      run.tracker.track(run.garment, view(hidden[std::size_t((f - 1) % int(hidden.size()))],
-                                          int(frame.cloud.width), int(frame.cloud.height)));
-      return true;
-    });
+    const auto r = run_cloud_fault(
+        clip, 110, 3, 103, [&](int f) { return hidden[std::size_t((f - 1) % int(hidden.size()))]; },
+        w, h);
     for (int f = 3; f < 103; ++f) {
       const auto& d = r.diag[std::size_t(f)];
       REQUIRE(d.openings[0].frames_without_edges == f - 2);
