@@ -28,14 +28,20 @@ struct DressTrialOptions {
   std::string size = "child";      ///< child or adult
   std::uint64_t seed = 3;          ///< garment variation and placement, sensor noise
   bool slip = false;               ///< the first grasp slips
-  double slip_after = 0.2;         ///< seconds after the first lift is complete
+  /// Seconds after the first lift that opened the entry stopped that the cloth slips out of
+  /// the gripper (a grasp that fails before then passes the slip on to the next one).
+  double slip_after = 0.2;
   bool oracle = false;             ///< perception: the true model instead of the tracker
   double bend_compliance = 2e-4;   ///< cloth stiffness (ClothSettings::bend_compliance)
   double rod_radius = 0.025;       ///< m
   double rod_speed = 0.30;         ///< m/s along the path
-  double lift_height = 0.18;       ///< m above the grasp point
-  double lift_pull = 0.06;         ///< m into the garment while lifting
-  double lift_speed = 0.10;        ///< m/s of the gripper
+  /// The lift: a line from the grasp point up to `lift_height` above it and `lift_pull`
+  /// along the fingers' closing axis (positive: into the garment; negative: out, towards the
+  /// rod), run at `lift_speed` and stopped as soon as the monitor reports the entry open.
+  double lift_height = 0.35;
+  double lift_pull = -0.20;   ///< m (see lift_height)
+  double lift_speed = 0.10;   ///< m/s of the gripper
+  double grasp_depth = 0.02;  ///< m: the grasp region starts this far behind the entry centre
   double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
   double drag_bound = 0.03;        ///< m: the ground truth's bound on garment displacement
   double max_time = 25.0;          ///< s of simulated time
@@ -227,8 +233,9 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ms.open_timeout_frames = int(4.0 / dt);  // a lift that does not open the entry fails too
   robot::DressingTask<double> task(opt.max_grasps, ms);
   bool holding = false;  // what the robot believes: its gripper closed on cloth
-  bool slip_pending = opt.slip;
+  bool slip_pending = opt.slip;  // the first grasp that opens the entry will slip
   double slip_time = std::numeric_limits<double>::infinity();
+  bool lifting = false;  // the lift runs until the entry is open
   double last_slip = std::numeric_limits<double>::quiet_NaN();
   bool rod_out = false;  // retracting the rod
   bool inserted = false, insert_pictured = false, want_insert = false;
@@ -309,6 +316,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       }
       world.open_gripper();
       holding = false;
+      lifting = false;
+      slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
       grip = GripStep::Plan;
       if (inserted) {
         rod_out = true;
@@ -343,7 +352,9 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
           if (mask[i]) pts.col(Index(i)).setConstant(std::numeric_limits<double>::quiet_NaN());
         const Vec3<double> inward = garment.center() - garment.opening_center(entry);
         robot::GraspRegion<double> region;  // close behind the rim: lifting it opens b_0
-        region.max_depth = 0.05;
+        region.min_depth = opt.grasp_depth;
+        region.max_depth = opt.grasp_depth + 0.03;
+        region.height_tolerance = 0.01;  // a garment lying flat: centred behind the rim
         const auto grasp = robot::find_grasp(pts, garment.opening_points(entry), inward,
                                              Vec3<double>::UnitZ().eval(), 0.0, region);
         if (grasp) {
@@ -375,6 +386,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
             left_motion = detail::plan_line(arms.left, arms.left.forward(q_left), up, q_left,
                                             robot::IkMode::Pose);
             grip = GripStep::Lift;
+            lifting = true;
           } else {
             ++res.empty_grasps;
             if (res.empty_grasps >= opt.max_grasps) {
@@ -386,17 +398,19 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
           }
         }
       }
-    } else if (phase == DressingPhase::Lift || phase == DressingPhase::Insert) {
-      if (grip == GripStep::Lift) {
-        left_motion.advance(opt.lift_speed, dt);
-        q_left = left_motion.at();
-        if (left_motion.done() && slip_pending && res.grasps == 1 && !(slip_time < 1e300))
-          slip_time = frame.time + opt.slip_after;
-      }
+    } else if (phase == DressingPhase::Lift && grip == GripStep::Lift && lifting) {
+      left_motion.advance(opt.lift_speed, dt);
+      q_left = left_motion.at();
     }
-    if (phase == DressingPhase::Insert && before == DressingPhase::Lift) want_insert = true;
+    if (phase == DressingPhase::Insert && before == DressingPhase::Lift) {
+      // the entry is open: the gripper stops where it is, and the first grasp's slip is due
+      lifting = false;
+      want_insert = true;
+      if (slip_pending)
+        slip_time = frame.time + opt.slip_after;
+    }
     if (phase != DressingPhase::Insert) want_insert = false;
-    if (want_insert && !inserted && !rod_out && left_motion.done()) {
+    if (want_insert && !inserted && !rod_out) {
       // Step 2a, once the lift is complete: the rod path from the perceived skeleton, static
       // from now on.
       want_insert = false;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -19,6 +20,11 @@ struct GraspRegion {
   Scalar max_depth = Scalar(0.10);  ///< end of the region behind the opening centre (m)
   /// Half width of the region across the garment, as a fraction of the opening's width.
   Scalar half_width_fraction = Scalar(0.35);
+  /// Points within this height of the highest one count as equally high (m): of them the one
+  /// nearest to the middle of the region's front edge (depth `min_depth`, centred across the
+  /// opening) is chosen, so on a garment lying flat (all points about equally high, sensor
+  /// noise deciding the highest) the grasp is centred behind the opening. 0: the highest.
+  Scalar height_tolerance = Scalar(0);
 };
 
 /// @brief A grasp pose for a hand above the table.
@@ -44,7 +50,8 @@ struct GraspPose {
 /// (`inward`, e.g. towards the skeleton's central point), projected onto the table
 /// plane. Among the surface points in the rectangle from `min_depth` to `max_depth`
 /// behind the opening and within the half width across it, the highest above the
-/// table is chosen. The hand approaches from above (minus the table normal) and
+/// table is chosen (with `height_tolerance`: of the points that high within the tolerance,
+/// the one nearest to the middle of the rectangle's front edge). The hand approaches from above (minus the table normal) and
 /// closes along the inward direction, pinching the fabric across the opening's rim.
 /// @param points 3 x M measured surface points (NaN columns are skipped).
 /// @param opening 3 x N points of the opening (its loop).
@@ -73,16 +80,33 @@ std::optional<GraspPose<Scalar>> find_grasp(const Eigen::MatrixBase<DerivedP>& p
   const Scalar width =
       (across.transpose() * rel).maxCoeff() - (across.transpose() * rel).minCoeff();
   const Scalar half = region.half_width_fraction * width;
+  using std::abs;
+  auto in_region = [&](const Vec3<Scalar>& d) {
+    const Scalar depth = behind.dot(d);
+    return depth >= region.min_depth && depth <= region.max_depth && abs(across.dot(d)) <= half;
+  };
+  // pass 1: the highest point; pass 2 (with a tolerance): the nearest to the front middle of
+  // those at most `height_tolerance` lower
   std::optional<GraspPose<Scalar>> best;
   for (Index i = 0; i < points.cols(); ++i) {
     const Vec3<Scalar> p = points.col(i);
-    if (!p.allFinite()) continue;
-    const Vec3<Scalar> d = p - c;
-    const Scalar depth = behind.dot(d);
-    using std::abs;
-    if (depth < region.min_depth || depth > region.max_depth || abs(across.dot(d)) > half) continue;
+    if (!p.allFinite() || !in_region(p - c)) continue;
     const Scalar h = up.dot(p) - table_offset / nn;
-    if (!best || h > best->height) {
+    if (!best || h > best->height) best = GraspPose<Scalar>{p, -up, behind, h};
+  }
+  if (!best || !(region.height_tolerance > Scalar(0))) return best;
+  const Scalar top = best->height;
+  const Vec3<Scalar> front = c + region.min_depth * behind;
+  Scalar nearest = std::numeric_limits<Scalar>::infinity();
+  for (Index i = 0; i < points.cols(); ++i) {
+    const Vec3<Scalar> p = points.col(i);
+    if (!p.allFinite() || !in_region(p - c)) continue;
+    const Scalar h = up.dot(p) - table_offset / nn;
+    if (h < top - region.height_tolerance) continue;
+    const Vec3<Scalar> e = p - front;
+    const Scalar dist = (e - up * up.dot(e)).squaredNorm();
+    if (dist < nearest) {
+      nearest = dist;
       best = GraspPose<Scalar>{p, -up, behind, h};
     }
   }

@@ -125,8 +125,9 @@ class DressingWorld {
   /// capsule of rod_radius along the axis from rod_length behind the tip to taper_length
   /// behind it, then `taper_pieces` capsules whose radius shrinks to tip_radius at the tip
   /// with their lower side on the line of the rod's lower side (the side facing down): a
-  /// tapered tip that slides between two layers of cloth lifts the upper one. The tip path
-  /// records the point on the axis at the tip. While recording, the tip joins the tip path.
+  /// tapered tip that slides between two layers of cloth lifts the upper one. While
+  /// recording, the rod's front point joins the tip path: the centre of the taper's front end
+  /// (`tip_radius` above the lower side at the tip), or `tip` without a taper.
   void set_rod(const Vec3<Scalar>& tip, const Vec3<Scalar>& axis) {
     rod_tip_ = tip;
     rod_axis_ = axis.normalized();
@@ -149,13 +150,16 @@ class DressingWorld {
       colliders_[std::size_t(1 + i)] = {a, b, r};
     }
     cloth_mut().set_colliders(colliders_);
+    front_ = k > 0 ? colliders_[1].a : tip;
     if (recording_) {
       tip_path_.conservativeResize(3, tip_path_.cols() + 1);
-      tip_path_.col(tip_path_.cols() - 1) = tip;
+      tip_path_.col(tip_path_.cols() - 1) = front_;
     }
   }
-  /// The rod tip.
+  /// The rod tip (the point on the axis set by set_rod()).
   const Vec3<Scalar>& rod_tip() const { return rod_tip_; }
+  /// The rod's front point (what the tip path records; see set_rod()).
+  const Vec3<Scalar>& rod_front() const { return front_; }
   /// The rod axis (towards the tip).
   const Vec3<Scalar>& rod_axis() const { return rod_axis_; }
 
@@ -223,6 +227,7 @@ class DressingWorld {
   std::vector<CapsuleCollider<Scalar>> colliders_;
   std::vector<ArmMesh<Scalar>> occluders_;
   Vec3<Scalar> gripper_ = Vec3<Scalar>::Zero(), rod_tip_ = Vec3<Scalar>::Zero(),
+               front_ = Vec3<Scalar>::Zero(),
                rod_axis_ = Vec3<Scalar>::UnitX();
   Mat3 gripper_rotation_ = Mat3::Identity(), grasp_rotation_ = Mat3::Identity();
   bool gripper_seen_ = false, rod_seen_ = false, recording_ = false;
