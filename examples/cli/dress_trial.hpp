@@ -38,8 +38,8 @@ struct DressTrialOptions {
   /// The lift: a line from the grasp point up to `lift_height` above it and `lift_pull`
   /// along the fingers' closing axis (positive: into the garment; negative: out, towards the
   /// rod), run at `lift_speed` and stopped as soon as the monitor reports the entry open.
-  double lift_height = 0.35;
-  double lift_pull = -0.20;   ///< m (see lift_height)
+  double lift_height = 0.25;
+  double lift_pull = -0.12;   ///< m (see lift_height)
   double lift_speed = 0.10;   ///< m/s of the gripper
   double grasp_depth = 0.02;  ///< m: the grasp region starts this far behind the entry centre
   double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
@@ -78,7 +78,7 @@ struct DressTrialResult {
   double insert_true_s = std::numeric_limits<double>::quiet_NaN();   ///< true S at insertion
   double insert_model_s = std::numeric_limits<double>::quiet_NaN();  ///< perceived S then
   long contacts = 0;  ///< rod-cloth contacts (particle-steps) while inserting
-  double drag = 0;    ///< garment displacement by the rod, m
+  double drag = 0;    ///< garment displacement by the rod, m (0 without an insertion)
   long entry_linking = 0, target_linking = 0;  ///< of the tip path with the true loops
   double sim_time = 0;                         ///< s simulated
   std::vector<double> time, s_model, s_true;   ///< S of b_0 per frame (Fig. 8)
@@ -305,8 +305,11 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     phase = task.update(obs);
     res.phase.push_back(int(phase));
     if (opt.verbose)
-      std::printf("t %5.2f  %-7s  S model %.3f  truth %.3f%s\n", frame.time,
-                  robot::dressing_phase_name(phase), s, s_true, world.holding() ? "  held" : "");
+      std::printf("t %5.2f  %-7s  S model %.3f  truth %.3f  rod front %6.3f %6.3f %6.3f  "
+                  "contacts %ld  drag %.3f%s\n",
+                  frame.time, robot::dressing_phase_name(phase), s, s_true, world.rod_front().x(),
+                  world.rod_front().y(), world.rod_front().z(), world.cloth().contact_count(),
+                  world.drag(), world.holding() ? "  held" : "");
     if (before != phase && phase == DressingPhase::Grasp) {
       // the monitor saw the grasp fail: let go, pull the rod back, grasp again
       if (last_slip == last_slip) {
@@ -388,6 +391,17 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
             grip = GripStep::Lift;
             lifting = true;
           } else {
+            if (opt.verbose) {
+              double nearest = std::numeric_limits<double>::infinity();
+              const auto& x = world.cloth().positions();
+              for (Index i = 0; i < x.cols(); ++i)
+                nearest = std::min(nearest, (x.col(i) - at.translation()).norm());
+              const Vec3<double> want = table_world * grasp_w.translation();
+              std::printf("empty grasp at %.3f %.3f %.3f (planned %.3f %.3f %.3f), nearest cloth "
+                          "particle %.3f m\n",
+                          at.translation().x(), at.translation().y(), at.translation().z(),
+                          want.x(), want.y(), want.z(), nearest);
+            }
             ++res.empty_grasps;
             if (res.empty_grasps >= opt.max_grasps) {
               res.failure =
@@ -459,7 +473,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   }
   res.sim_time = frame.time;
   res.contacts = world.cloth().contact_count();
-  res.drag = world.drag();
+  res.drag = res.insert_true_s == res.insert_true_s ? world.drag() : 0.0;  // no insertion: 0
   if (phase == DressingPhase::Done) {
     const auto truth = world.ground_truth();
     const auto verdict = sim::judge_dressing(
