@@ -31,10 +31,10 @@ struct DressTrialOptions {
   /// Seconds after the first lift that opened the entry stopped that the cloth slips out of
   /// the gripper (a grasp that fails before then passes the slip on to the next one).
   double slip_after = 0.2;
-  bool oracle = false;             ///< perception: the true model instead of the tracker
-  double bend_compliance = 2e-4;   ///< cloth stiffness (ClothSettings::bend_compliance)
-  double rod_radius = 0.025;       ///< m
-  double rod_speed = 0.30;         ///< m/s along the path
+  bool oracle = false;            ///< perception: the true model instead of the tracker
+  double bend_compliance = 2e-4;  ///< cloth stiffness (ClothSettings::bend_compliance)
+  double rod_radius = 0.025;      ///< m
+  double rod_speed = 0.30;        ///< m/s along the path
   /// The lift: a line from the grasp point up to `lift_height` above it and `lift_pull`
   /// along the fingers' closing axis (positive: into the garment; negative: out, towards the
   /// rod), run at `lift_speed` and stopped as soon as the monitor reports the entry open.
@@ -42,10 +42,10 @@ struct DressTrialOptions {
   double lift_pull = -0.12;   ///< m (see lift_height)
   double lift_speed = 0.10;   ///< m/s of the gripper
   double grasp_depth = 0.02;  ///< m: the grasp region starts this far behind the entry centre
-  double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
-  double drag_bound = 0.03;        ///< m: the ground truth's bound on garment displacement
-  double max_time = 25.0;          ///< s of simulated time
-  int max_grasps = 3;              ///< grasps before the task aborts
+  double exit_length = 0.08;  ///< m the rod tip goes on past the target opening
+  double drag_bound = 0.03;   ///< m: the ground truth's bound on garment displacement
+  double max_time = 25.0;     ///< s of simulated time
+  int max_grasps = 3;         ///< grasps before the task aborts
   /// Render the gripper and the rod into the camera images. Off by default: the tracker as
   /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
   /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
@@ -232,7 +232,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ms.peak_drop = 0.15;
   ms.open_timeout_frames = int(4.0 / dt);  // a lift that does not open the entry fails too
   robot::DressingTask<double> task(opt.max_grasps, ms);
-  bool holding = false;  // what the robot believes: its gripper closed on cloth
+  bool holding = false;          // what the robot believes: its gripper closed on cloth
   bool slip_pending = opt.slip;  // the first grasp that opens the entry will slip
   double slip_time = std::numeric_limits<double>::infinity();
   bool lifting = false;  // the lift runs until the entry is open
@@ -305,11 +305,12 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     phase = task.update(obs);
     res.phase.push_back(int(phase));
     if (opt.verbose)
-      std::printf("t %5.2f  %-7s  S model %.3f  truth %.3f  rod front %6.3f %6.3f %6.3f  "
-                  "contacts %ld  drag %.3f%s\n",
-                  frame.time, robot::dressing_phase_name(phase), s, s_true, world.rod_front().x(),
-                  world.rod_front().y(), world.rod_front().z(), world.cloth().contact_count(),
-                  world.drag(), world.holding() ? "  held" : "");
+      std::printf(
+          "t %5.2f  %-7s  S model %.3f  truth %.3f  rod front %6.3f %6.3f %6.3f  "
+          "contacts %ld  drag %.3f%s\n",
+          frame.time, robot::dressing_phase_name(phase), s, s_true, world.rod_front().x(),
+          world.rod_front().y(), world.rod_front().z(), world.cloth().contact_count(), world.drag(),
+          world.holding() ? "  held" : "");
     if (before != phase && phase == DressingPhase::Grasp) {
       // the monitor saw the grasp fail: let go, pull the rod back, grasp again
       if (last_slip == last_slip) {
@@ -397,10 +398,11 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
               for (Index i = 0; i < x.cols(); ++i)
                 nearest = std::min(nearest, (x.col(i) - at.translation()).norm());
               const Vec3<double> want = table_world * grasp_w.translation();
-              std::printf("empty grasp at %.3f %.3f %.3f (planned %.3f %.3f %.3f), nearest cloth "
-                          "particle %.3f m\n",
-                          at.translation().x(), at.translation().y(), at.translation().z(),
-                          want.x(), want.y(), want.z(), nearest);
+              std::printf(
+                  "empty grasp at %.3f %.3f %.3f (planned %.3f %.3f %.3f), nearest cloth "
+                  "particle %.3f m\n",
+                  at.translation().x(), at.translation().y(), at.translation().z(), want.x(),
+                  want.y(), want.z(), nearest);
             }
             ++res.empty_grasps;
             if (res.empty_grasps >= opt.max_grasps) {
@@ -420,8 +422,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       // the entry is open: the gripper stops where it is, and the first grasp's slip is due
       lifting = false;
       want_insert = true;
-      if (slip_pending)
-        slip_time = frame.time + opt.slip_after;
+      if (slip_pending) slip_time = frame.time + opt.slip_after;
     }
     if (phase != DressingPhase::Insert) want_insert = false;
     if (want_insert && !inserted && !rod_out) {

@@ -142,29 +142,46 @@ TEST_CASE("the gripper holds the top layer between its fingers; off the cloth it
   CHECK_FALSE(world.holding());
 }
 
-// The whole trial as far as it worked before the rebase onto 1793ad5: the slip is detected,
-// the robot grasps the cloth again as it lies, lifts, and the rod goes through the true waist.
-// (It does not yet go through the leg: docs/robot.md, so success is not asserted.) Hidden
-// ([.]): after the rebase the second grasp closes on nothing and the lift times out; not yet
-// investigated.
+// Whole closed-loop trials judged by the ground truth, with the true model as perception
+// (oracle: the robot layer, the world and the verdict, not the tracker, are under test; the
+// tracked runs are measured by `abcm dress`, docs/robot.md). Child pants with a slip: the slip
+// is detected within 0.5 s, the robot grasps the cloth again as it lies, lifts until the waist
+// is open, and the rod goes through the true waist and then the true left leg.
 TEST_CASE(
     "a dressing trial: slip detected, grasp again from the cloth as it lies, rod through "
-    "the waist",
-    "[.][robot]") {
+    "the waist and the leg",
+    "[robot]") {
   abcm::cli::DressTrialOptions t;
   t.seed = 3;
   t.slip = true;
+  t.oracle = true;
   t.max_time = 12;
   const auto r = abcm::cli::run_dress_trial(t);
-  INFO("failure: " << r.failure);
+  INFO("seed " << t.seed << ", failure: " << r.failure);
+  CHECK(r.success);
   CHECK(r.slips == 1);
   CHECK(r.slips_detected == 1);
   REQUIRE(r.slip_detection_delay_s.size() == 1);
   CHECK(r.slip_detection_delay_s[0] <= 0.5);
   CHECK(r.grasps == 2);
   CHECK(r.empty_grasps == 0);
+  CHECK(r.insert_true_s >= 0.45);
   CHECK(std::abs(r.entry_linking) == 1);
+  CHECK(std::abs(r.target_linking) == 1);
   CHECK(r.drag <= t.drag_bound);
   CHECK(r.contacts > 0);
   CHECK(r.snapshots.size() == 4);
+}
+
+TEST_CASE("a dressing trial without a slip grasps once; no slip is reported", "[robot]") {
+  abcm::cli::DressTrialOptions t;
+  t.seed = 5;
+  t.oracle = true;
+  t.max_time = 8;
+  const auto r = abcm::cli::run_dress_trial(t);
+  INFO("failure: " << r.failure);
+  CHECK(r.success);
+  CHECK(r.slips == 0);
+  CHECK(r.slips_detected == 0);
+  CHECK(r.grasps == 1);
 }

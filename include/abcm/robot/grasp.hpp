@@ -51,8 +51,9 @@ struct GraspPose {
 /// plane. Among the surface points in the rectangle from `min_depth` to `max_depth`
 /// behind the opening and within the half width across it, the highest above the
 /// table is chosen (with `height_tolerance`: of the points that high within the tolerance,
-/// the one nearest to the middle of the rectangle's front edge). The hand approaches from above (minus the table normal) and
-/// closes along the inward direction, pinching the fabric across the opening's rim.
+/// the one nearest to the middle of the rectangle's front edge). The hand approaches from above
+/// (minus the table normal) and closes along the inward direction, pinching the fabric across the
+/// opening's rim.
 /// @param points 3 x M measured surface points (NaN columns are skipped).
 /// @param opening 3 x N points of the opening (its loop).
 /// @param inward direction from the opening into the garment.

@@ -227,8 +227,7 @@ class DressingWorld {
   std::vector<CapsuleCollider<Scalar>> colliders_;
   std::vector<ArmMesh<Scalar>> occluders_;
   Vec3<Scalar> gripper_ = Vec3<Scalar>::Zero(), rod_tip_ = Vec3<Scalar>::Zero(),
-               front_ = Vec3<Scalar>::Zero(),
-               rod_axis_ = Vec3<Scalar>::UnitX();
+               front_ = Vec3<Scalar>::Zero(), rod_axis_ = Vec3<Scalar>::UnitX();
   Mat3 gripper_rotation_ = Mat3::Identity(), grasp_rotation_ = Mat3::Identity();
   bool gripper_seen_ = false, rod_seen_ = false, recording_ = false;
 };
