@@ -46,6 +46,9 @@ struct DressTrialOptions {
   double drag_bound = 0.03;   ///< m: the ground truth's bound on garment displacement
   double max_time = 25.0;     ///< s of simulated time
   int max_grasps = 3;         ///< grasps before the task aborts
+  /// s the robot waits after letting go before it plans the next grasp (the cloth falls back
+  /// onto the table; planned at once, the grasp went for cloth still in the air)
+  double settle_time = 1.0;
   /// Render the gripper and the rod into the camera images. Off by default: the tracker as
   /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
   /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
@@ -236,6 +239,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   bool slip_pending = opt.slip;  // the first grasp that opens the entry will slip
   double slip_time = std::numeric_limits<double>::infinity();
   bool lifting = false;  // the lift runs until the entry is open
+  // after letting go, the next grasp is planned once the cloth has fallen back on the table
+  double settle_until = 0;
   double last_slip = std::numeric_limits<double>::quiet_NaN();
   bool rod_out = false;  // retracting the rod
   bool inserted = false, insert_pictured = false, want_insert = false;
@@ -321,6 +326,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       world.open_gripper();
       holding = false;
       lifting = false;
+      settle_until = frame.time + opt.settle_time;
       slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
       grip = GripStep::Plan;
       if (inserted) {
@@ -348,7 +354,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         rod_motion = {};
       }
     }
-    if (phase == DressingPhase::Grasp && !rod_out) {
+    if (phase == DressingPhase::Grasp && !rod_out && frame.time >= settle_until) {
       const Iso g_now = arms.left.forward(q_left);
       if (grip == GripStep::Plan) {
         Points3<double> pts = (cam.rotation * frame.cloud.xyz).colwise() + cam.translation;

@@ -173,7 +173,7 @@ TEST_CASE(
   CHECK(r.snapshots.size() == 4);
 }
 
-TEST_CASE("a dressing trial without a slip grasps once; no slip is reported", "[robot]") {
+TEST_CASE("a dressing trial without a slip grasps once and reports no slip", "[robot]") {
   abcm::cli::DressTrialOptions t;
   t.seed = 5;
   t.oracle = true;

@@ -214,6 +214,43 @@ TEST_CASE("grasp heuristic picks the highest point behind the opening", "[robot]
           .has_value());
 }
 
+TEST_CASE("with a height tolerance the grasp on a flat garment is centred behind the rim",
+          "[robot]") {
+  // a waist from (0, -0.1) to (0, 0.1), the garment at x > 0 lying flat (4 mm +- 0.5 mm of
+  // noise); the highest noisy point lies 8 cm to the side
+  abcm::Points3<double> waist(3, 4);
+  waist << 0, 0, 0, 0, -0.1, -0.03, 0.03, 0.1, 0.004, 0.004, 0.004, 0.004;
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = -10; j <= 10; ++j) {
+      const double x = 0.005 * i, y = 0.01 * j;
+      pts.emplace_back(x, y, 0.004 + 0.0005 * std::sin(37.0 * i + 11.0 * j));
+    }
+  pts.emplace_back(0.03, 0.08, 0.006);
+  abcm::Points3<double> P(3, static_cast<Index>(pts.size()));
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    P.col(static_cast<Index>(k)) = pts[k];
+  abcm::robot::GraspRegion<double> region;
+  region.min_depth = 0.0199;  // the grid row x = 0.02 inside the region
+  region.max_depth = 0.05;
+  region.half_width_fraction = 0.45;
+  const Eigen::Vector3d inward(1, 0, 0), up(0, 0, 1);
+  const auto highest = abcm::robot::find_grasp(P, waist, inward, up, 0.0, region);
+  REQUIRE(highest.has_value());
+  CHECK(highest->height == Approx(0.006));
+  CHECK(highest->position.y() == Approx(0.08));
+  region.height_tolerance = 0.003;
+  const auto centred = abcm::robot::find_grasp(P, waist, inward, up, 0.0, region);
+  REQUIRE(centred.has_value());
+  CHECK(std::abs(centred->position.y()) < 1e-9);
+  CHECK(centred->position.x() == Approx(0.02));
+  // a tolerance smaller than the gap to the next highest point keeps the highest one
+  region.height_tolerance = 0.001;
+  const auto strict = abcm::robot::find_grasp(P, waist, inward, up, 0.0, region);
+  REQUIRE(strict.has_value());
+  CHECK(strict->position.y() == Approx(0.08));
+}
+
 TEST_CASE("rod waypoints follow a pant leg's dressing path and the arm can slide along it",
           "[robot]") {
   abcm::Garment<double> pants(abcm::default_garment_geometry<double>(abcm::GarmentCategory::Pants));
