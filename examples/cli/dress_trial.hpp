@@ -28,18 +28,27 @@ struct DressTrialOptions {
   std::string size = "child";      ///< child or adult
   std::uint64_t seed = 3;          ///< garment variation and placement, sensor noise
   bool slip = false;               ///< the first grasp slips
-  double slip_after = 0.2;         ///< seconds after the first lift is complete
-  bool oracle = false;             ///< perception: the true model instead of the tracker
-  double bend_compliance = 2e-4;   ///< cloth stiffness (ClothSettings::bend_compliance)
-  double rod_radius = 0.025;       ///< m
-  double rod_speed = 0.30;         ///< m/s along the path
-  double lift_height = 0.18;       ///< m above the grasp point
-  double lift_pull = 0.06;         ///< m into the garment while lifting
-  double lift_speed = 0.10;        ///< m/s of the gripper
-  double exit_length = 0.08;       ///< m the rod tip goes on past the target opening
-  double drag_bound = 0.03;        ///< m: the ground truth's bound on garment displacement
-  double max_time = 25.0;          ///< s of simulated time
-  int max_grasps = 3;              ///< grasps before the task aborts
+  /// Seconds after the first lift that opened the entry stopped that the cloth slips out of
+  /// the gripper (a grasp that fails before then passes the slip on to the next one).
+  double slip_after = 0.2;
+  bool oracle = false;            ///< perception: the true model instead of the tracker
+  double bend_compliance = 2e-4;  ///< cloth stiffness (ClothSettings::bend_compliance)
+  double rod_radius = 0.025;      ///< m
+  double rod_speed = 0.30;        ///< m/s along the path
+  /// The lift: a line from the grasp point up to `lift_height` above it and `lift_pull`
+  /// along the fingers' closing axis (positive: into the garment; negative: out, towards the
+  /// rod), run at `lift_speed` and stopped as soon as the monitor reports the entry open.
+  double lift_height = 0.25;
+  double lift_pull = -0.12;   ///< m (see lift_height)
+  double lift_speed = 0.10;   ///< m/s of the gripper
+  double grasp_depth = 0.02;  ///< m: the grasp region starts this far behind the entry centre
+  double exit_length = 0.08;  ///< m the rod tip goes on past the target opening
+  double drag_bound = 0.03;   ///< m: the ground truth's bound on garment displacement
+  double max_time = 25.0;     ///< s of simulated time
+  int max_grasps = 3;         ///< grasps before the task aborts
+  /// s the robot waits after letting go before it plans the next grasp (the cloth falls back
+  /// onto the table; planned at once, the grasp went for cloth still in the air)
+  double settle_time = 1.0;
   /// Render the gripper and the rod into the camera images. Off by default: the tracker as
   /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
   /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
@@ -72,7 +81,7 @@ struct DressTrialResult {
   double insert_true_s = std::numeric_limits<double>::quiet_NaN();   ///< true S at insertion
   double insert_model_s = std::numeric_limits<double>::quiet_NaN();  ///< perceived S then
   long contacts = 0;  ///< rod-cloth contacts (particle-steps) while inserting
-  double drag = 0;    ///< garment displacement by the rod, m
+  double drag = 0;    ///< garment displacement by the rod, m (0 without an insertion)
   long entry_linking = 0, target_linking = 0;  ///< of the tip path with the true loops
   double sim_time = 0;                         ///< s simulated
   std::vector<double> time, s_model, s_true;   ///< S of b_0 per frame (Fig. 8)
@@ -226,9 +235,12 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ms.peak_drop = 0.15;
   ms.open_timeout_frames = int(4.0 / dt);  // a lift that does not open the entry fails too
   robot::DressingTask<double> task(opt.max_grasps, ms);
-  bool holding = false;  // what the robot believes: its gripper closed on cloth
-  bool slip_pending = opt.slip;
+  bool holding = false;          // what the robot believes: its gripper closed on cloth
+  bool slip_pending = opt.slip;  // the first grasp that opens the entry will slip
   double slip_time = std::numeric_limits<double>::infinity();
+  bool lifting = false;  // the lift runs until the entry is open
+  // after letting go, the next grasp is planned once the cloth has fallen back on the table
+  double settle_until = 0;
   double last_slip = std::numeric_limits<double>::quiet_NaN();
   bool rod_out = false;  // retracting the rod
   bool inserted = false, insert_pictured = false, want_insert = false;
@@ -298,8 +310,12 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     phase = task.update(obs);
     res.phase.push_back(int(phase));
     if (opt.verbose)
-      std::printf("t %5.2f  %-7s  S model %.3f  truth %.3f%s\n", frame.time,
-                  robot::dressing_phase_name(phase), s, s_true, world.holding() ? "  held" : "");
+      std::printf(
+          "t %5.2f  %-7s  S model %.3f  truth %.3f  rod front %6.3f %6.3f %6.3f  "
+          "contacts %ld  drag %.3f%s\n",
+          frame.time, robot::dressing_phase_name(phase), s, s_true, world.rod_front().x(),
+          world.rod_front().y(), world.rod_front().z(), world.cloth().contact_count(), world.drag(),
+          world.holding() ? "  held" : "");
     if (before != phase && phase == DressingPhase::Grasp) {
       // the monitor saw the grasp fail: let go, pull the rod back, grasp again
       if (last_slip == last_slip) {
@@ -309,6 +325,9 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       }
       world.open_gripper();
       holding = false;
+      lifting = false;
+      settle_until = frame.time + opt.settle_time;
+      slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
       grip = GripStep::Plan;
       if (inserted) {
         rod_out = true;
@@ -335,7 +354,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         rod_motion = {};
       }
     }
-    if (phase == DressingPhase::Grasp && !rod_out) {
+    if (phase == DressingPhase::Grasp && !rod_out && frame.time >= settle_until) {
       const Iso g_now = arms.left.forward(q_left);
       if (grip == GripStep::Plan) {
         Points3<double> pts = (cam.rotation * frame.cloud.xyz).colwise() + cam.translation;
@@ -343,7 +362,9 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
           if (mask[i]) pts.col(Index(i)).setConstant(std::numeric_limits<double>::quiet_NaN());
         const Vec3<double> inward = garment.center() - garment.opening_center(entry);
         robot::GraspRegion<double> region;  // close behind the rim: lifting it opens b_0
-        region.max_depth = 0.05;
+        region.min_depth = opt.grasp_depth;
+        region.max_depth = opt.grasp_depth + 0.03;
+        region.height_tolerance = 0.01;  // a garment lying flat: centred behind the rim
         const auto grasp = robot::find_grasp(pts, garment.opening_points(entry), inward,
                                              Vec3<double>::UnitZ().eval(), 0.0, region);
         if (grasp) {
@@ -375,7 +396,20 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
             left_motion = detail::plan_line(arms.left, arms.left.forward(q_left), up, q_left,
                                             robot::IkMode::Pose);
             grip = GripStep::Lift;
+            lifting = true;
           } else {
+            if (opt.verbose) {
+              double nearest = std::numeric_limits<double>::infinity();
+              const auto& x = world.cloth().positions();
+              for (Index i = 0; i < x.cols(); ++i)
+                nearest = std::min(nearest, (x.col(i) - at.translation()).norm());
+              const Vec3<double> want = table_world * grasp_w.translation();
+              std::printf(
+                  "empty grasp at %.3f %.3f %.3f (planned %.3f %.3f %.3f), nearest cloth "
+                  "particle %.3f m\n",
+                  at.translation().x(), at.translation().y(), at.translation().z(), want.x(),
+                  want.y(), want.z(), nearest);
+            }
             ++res.empty_grasps;
             if (res.empty_grasps >= opt.max_grasps) {
               res.failure =
@@ -386,17 +420,18 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
           }
         }
       }
-    } else if (phase == DressingPhase::Lift || phase == DressingPhase::Insert) {
-      if (grip == GripStep::Lift) {
-        left_motion.advance(opt.lift_speed, dt);
-        q_left = left_motion.at();
-        if (left_motion.done() && slip_pending && res.grasps == 1 && !(slip_time < 1e300))
-          slip_time = frame.time + opt.slip_after;
-      }
+    } else if (phase == DressingPhase::Lift && grip == GripStep::Lift && lifting) {
+      left_motion.advance(opt.lift_speed, dt);
+      q_left = left_motion.at();
     }
-    if (phase == DressingPhase::Insert && before == DressingPhase::Lift) want_insert = true;
+    if (phase == DressingPhase::Insert && before == DressingPhase::Lift) {
+      // the entry is open: the gripper stops where it is, and the first grasp's slip is due
+      lifting = false;
+      want_insert = true;
+      if (slip_pending) slip_time = frame.time + opt.slip_after;
+    }
     if (phase != DressingPhase::Insert) want_insert = false;
-    if (want_insert && !inserted && !rod_out && left_motion.done()) {
+    if (want_insert && !inserted && !rod_out) {
       // Step 2a, once the lift is complete: the rod path from the perceived skeleton, static
       // from now on.
       want_insert = false;
@@ -445,7 +480,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   }
   res.sim_time = frame.time;
   res.contacts = world.cloth().contact_count();
-  res.drag = world.drag();
+  res.drag = res.insert_true_s == res.insert_true_s ? world.drag() : 0.0;  // no insertion: 0
   if (phase == DressingPhase::Done) {
     const auto truth = world.ground_truth();
     const auto verdict = sim::judge_dressing(
