@@ -32,6 +32,9 @@ struct DressTrialOptions {
   /// the gripper (a grasp that fails before then passes the slip on to the next one).
   double slip_after = 0.2;
   bool oracle = false;            ///< perception: the true model instead of the tracker
+  /// Tracked perception: the tracker is told the left gripper's pose while the robot holds
+  /// the cloth (its forward kinematics; Garment::grasp_near(), TrackerSettings::grasp_trust_length).
+  bool tracker_knows_grasp = true;
   double bend_compliance = 2e-4;  ///< cloth stiffness (ClothSettings::bend_compliance)
   double rod_radius = 0.025;      ///< m
   double rod_speed = 0.30;        ///< m/s along the path
@@ -179,7 +182,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   auto garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
   perception::Tracker<double> tracker(tracker_settings(cam));
   std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
-  auto perceive = [&]() {
+  // `gripper`: the left gripper's pose (table frame) while the robot holds the cloth, else null
+  auto perceive = [&](const RigidMotion<double>* gripper) {
     mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
     if (frame.label.data.size() == mask.size())
       for (std::size_t i = 0; i < mask.size(); ++i)
@@ -188,6 +192,10 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
       return;
     }
+    if (!opt.tracker_knows_grasp) gripper = nullptr;
+    if (gripper && !garment.holds(0)) garment.grasp_near(0, gripper->translation, *gripper);
+    if (!gripper && garment.holds(0)) garment.release(0);
+    if (gripper && garment.holds(0)) garment.set_grasp_pose(0, *gripper);
     const auto cloud = perception::OrganizedCloud<double>::from_packed(
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
     tracker.track(garment, cloud, mask.data());
@@ -295,7 +303,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     // 3. simulate, sense, perceive
     world.advance();
     world.render(frame);
-    perceive();
+    const RigidMotion<double> gripper{g_t.linear(), g_t.translation()};
+    perceive(holding ? &gripper : nullptr);
     const double s = relative_opening_size(garment.opening_points(entry));
     const double s_true = frame.truth.openings[std::size_t(entry)].opening_size;
     res.time.push_back(frame.time);
