@@ -31,9 +31,10 @@ struct DressTrialOptions {
   /// Seconds after the first lift that opened the entry stopped that the cloth slips out of
   /// the gripper (a grasp that fails before then passes the slip on to the next one).
   double slip_after = 0.2;
-  bool oracle = false;            ///< perception: the true model instead of the tracker
+  bool oracle = false;  ///< perception: the true model instead of the tracker
   /// Tracked perception: the tracker is told the left gripper's pose while the robot holds
-  /// the cloth (its forward kinematics; Garment::grasp_near(), TrackerSettings::grasp_trust_length).
+  /// the cloth (its forward kinematics; Garment::grasp_near(),
+  /// TrackerSettings::grasp_trust_length).
   bool tracker_knows_grasp = true;
   double bend_compliance = 2e-4;  ///< cloth stiffness (ClothSettings::bend_compliance)
   double rod_radius = 0.025;      ///< m
