@@ -117,7 +117,7 @@ struct TrackerSettings {
   /// point's distance to the nearest held point, L this length (m): near the fingers the
   /// grasp and the constraints know better than edges that the hand hides or shares.
   Scalar grasp_trust_length = Scalar(0.15);
-  /// Table support (not in the paper): after the solve, model points below the table plane of
+  /// Table support (not in the paper): before the solve, model points below the table plane of
   /// camera 0 (its `edges.table`, when `edges.use_table`) are put back onto it. Nothing of the
   /// garment is below the table; without it, edges pulling the top layer of a flat opening
   /// down push its bottom layer through the table.
@@ -697,11 +697,11 @@ class Tracker {
     }
   }
 
-  // 4. constraint solve of the whole garment (openings, skeleton, attachments, grasps), then
-  // the table support
+  // 4. the table support, then the constraint solve of the whole garment (openings, skeleton,
+  // attachments, grasps): the solve, with its non-penetration and uncoiling, has the last word
   void solve(Garment<Scalar>& garment) {
-    const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
     support_on_table(garment);
+    const SolverStatistics<Scalar> stats = garment.solve(settings_.solver);
     diag_.constraint_violation = stats.max_violation_after;
     for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
       const Vec3<Scalar> ctr = garment.opening_center(Index(k));
