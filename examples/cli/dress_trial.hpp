@@ -185,10 +185,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
   // `gripper`: the left gripper's pose (table frame) while the robot holds the cloth, else null
   auto perceive = [&](const RigidMotion<double>* gripper) {
-    mask.assign(std::size_t(frame.cloud.width * frame.cloud.height), 0);
-    if (frame.label.data.size() == mask.size())
-      for (std::size_t i = 0; i < mask.size(); ++i)
-        mask[i] = frame.label.data[i] == sim::kLabelHand ? 1 : 0;
+    hand_mask(frame, mask);
     if (opt.oracle) {
       garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
       return;

@@ -668,14 +668,17 @@ class Tracker {
   // 1 - exp(-d^2 / 2L^2), d the distance (before the step) to the nearest held point.
   template <class DP>
   void damp_near_grasp(const Garment<Scalar>& garment, std::size_t k, Eigen::MatrixBase<DP>& P) {
-    const Index first = garment.opening(Index(k)).component.first;
+    const Index first = garment.opening(Index(k)).component.first, n = P.cols();
     const Scalar L = settings_.grasp_trust_length;
-    for (Index i = 0; i < P.cols(); ++i) {
-      Scalar d2 = std::numeric_limits<Scalar>::infinity();
-      for (Index j = 0; j < P.cols(); ++j)
-        if (garment.is_held(first + j))
-          d2 = std::min(d2, (backup_.col(i) - backup_.col(j)).squaredNorm());
-      const Scalar keep = std::exp(-d2 / (Scalar(2) * L * L));
+    if (held_d2_.size() < n) held_d2_.resize(n);
+    auto d2 = held_d2_.head(n);
+    d2.setConstant(std::numeric_limits<Scalar>::infinity());
+    for (Index j = 0; j < n; ++j)  // each held point once (is_held() scans the grasps)
+      if (garment.is_held(first + j))
+        for (Index i = 0; i < n; ++i)
+          d2(i) = std::min(d2(i), (backup_.col(i) - backup_.col(j)).squaredNorm());
+    for (Index i = 0; i < n; ++i) {
+      const Scalar keep = std::exp(-d2(i) / (Scalar(2) * L * L));
       P.col(i) -= keep * (P.col(i) - backup_.col(i));
     }
   }
@@ -785,7 +788,8 @@ class Tracker {
   std::vector<std::vector<PointVisibility>> visibility_;  // per opening and point, fused
   FrameDiagnostics<Scalar> diag_;
   Points3<Scalar> edge_buffer_, backup_;
-  Points3<Scalar> velocity_, previous_;  // per opening: centre motion and last centre
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> held_d2_;  // damp_near_grasp(): squared distances
+  Points3<Scalar> velocity_, previous_;               // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;
 };
 
