@@ -181,7 +181,12 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
 
   // Perception, in one place: the model of the garment from the current frame.
   auto garment = garment_from_truth(frame.truth, garment_parameters("constrained"), 32);
-  perception::Tracker<double> tracker(tracker_settings(cam));
+  // The robot's grasp: its pose is known, the fingers close behind the rim, and the layer
+  // under the lifted one lies on the table (measured in docs/robot.md).
+  auto track_settings = tracker_settings(cam);
+  track_settings.grasp_trust_length = 0.05;
+  track_settings.table_contact = 0.005;
+  perception::Tracker<double> tracker(track_settings);
   std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
   // `gripper`: the left gripper's pose (table frame) while the robot holds the cloth, else null
   auto perceive = [&](const RigidMotion<double>* gripper) {

@@ -429,10 +429,8 @@ TEST_CASE("tracker faults: no allocation after the first frame through every fau
   Run run(clip), off(clip, wrong);
   run.tracker.track(run.garment, view(clip.frames[1]));
   off.tracker.track(off.garment, view(clip.frames[1]));
-  // Known gap (2026-12-17): run alone, this test sees one allocation (counted program-wide)
-  // the first time through the six fault cases (frame 3, the mask of the wrong size; cause not
-  // found yet), none after. So the first cycle (frames 2-7) warms up, and the allocations are
-  // counted from the second cycle on: the steady state through every fault.
+  // Counted from the first faulty frame on, program-wide. (The writhe constraint's gradient
+  // scratch once grew on the first violation of the bound; Solver::add() now sizes it.)
   long allocations = 0;
   std::uint32_t seen = 0;
   for (int f = 2; f < 24; ++f) {
@@ -458,7 +456,7 @@ TEST_CASE("tracker faults: no allocation after the first frame through every fau
         seen |= run.tracker.track(run.garment, good).faults;  // repeated
     }
     seen |= off.tracker.track(off.garment, good).faults;
-    if (f >= 8) allocations += abcm_test::allocation_count() - before;
+    allocations += abcm_test::allocation_count() - before;
   }
   CHECK(allocations == 0);
   for (auto fault : {ap::kNoData, ap::kCameraMoved, ap::kMaskIgnored, ap::kFrozenInput,

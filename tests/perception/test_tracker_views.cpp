@@ -185,3 +185,31 @@ TEST_CASE("tracker: near the fingers a held opening trusts its grasp over the ed
   CHECK(near.col(24).norm() > 0.001);
   CHECK(far.col(9).norm() > near.col(9).norm());
 }
+
+TEST_CASE("tracker: edges above a rim that rests on the table do not lift it (table contact)",
+          "[perception][tracker][table]") {
+  // the model's rim lies on the table (1.1 m from the camera, which looks down +z); the rim
+  // the camera sees is that of a layer 2 cm above it, 5 mm beside it
+  const Eigen::Vector3d on_table(0.0, 0.0, 1.1);
+  const Xyz xyz = rim_scene(Eigen::Vector3d(0.005, 0.0, 1.08));
+  const auto cloud = ap::OrganizedCloud<double>::from_packed(xyz, 640, 480);
+  auto run = [&](double contact) {
+    auto g = rim_garment(0.08, on_table);
+    ap::TrackerSettings<double> s;
+    s.edges.use_table = true;
+    s.edges.table.point = on_table;
+    s.edges.table.normal = Eigen::Vector3d::UnitZ();
+    s.table_contact = contact;
+    ap::Tracker<double> t(s);
+    for (int f = 0; f < 5; ++f)
+      t.track(g, cloud);
+    return abcm::Points3<double>(g.opening_points(0));
+  };
+  const abcm::Points3<double> resting = run(0.005), free = run(0.0);
+  // without the contact the rim is pulled up toward the layer above; with it, only along
+  // the table (toward the seen rim's centre, 5 mm in +x)
+  CHECK(free.row(2).mean() < 1.1 - 0.005);
+  CHECK(resting.row(2).maxCoeff() <= 1.1 + 1e-6);
+  CHECK(resting.row(2).minCoeff() > 1.1 - 0.002);
+  CHECK(resting.row(0).mean() > 0.001);
+}

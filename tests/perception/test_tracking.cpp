@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <thread>
 
 #include "allocation_counter.hpp"
 #include "synthetic.hpp"
@@ -250,4 +251,33 @@ TEST_CASE("edge coverage: the fraction of a loop with an edge point within the r
   CHECK_THROWS_AS(ap::edge_coverage(abcm::Points3<double>(3, 0), edges, 0.01),
                   std::invalid_argument);
   CHECK_THROWS_AS(ap::edge_coverage(loop, edges, 0.0), std::invalid_argument);
+}
+
+TEST_CASE("solver: the first violation of a writhe bound allocates nothing",
+          "[perception][allocation]") {
+  // A coil of two turns on a torus (an unknot with |Wr| near 1): the bound 0.25 is violated.
+  const abcm::Index n = 48;
+  abcm::Points3<double> x(3, n);
+  for (abcm::Index k = 0; k < n; ++k) {
+    const double t = 4 * EIGEN_PI * double(k) / double(n);
+    const double r = 1 + 0.3 * std::cos(0.5 * t);
+    x.col(k) << r * std::cos(t), r * std::sin(t), 0.3 * std::sin(0.5 * t);
+  }
+  abcm::VecX<double> w = abcm::VecX<double>::Ones(n);
+  // a fresh thread: no earlier test has grown its thread-local scratch
+  long allocations = -1;
+  double violation = 0;
+  std::thread([&] {
+    abcm::Solver<abcm::WritheConstraint<double>> solver;
+    abcm::WritheConstraint<double> c;
+    c.first = 0;
+    c.count = n;
+    solver.add(c);  // sizes the scratch of this thread
+    const long before = abcm_test::allocation_count();
+    violation = solver.constraints<abcm::WritheConstraint<double>>()[0].project(x, w).violation;
+    allocations = abcm_test::allocation_count() - before;
+  }).join();
+  CHECK(violation > 0.5);
+  CHECK(allocations == 0);
+  CHECK(x.allFinite());
 }

@@ -90,14 +90,18 @@ TEST_CASE("a grasp beside the rim tethers the nearest rim point; one off the gar
       }
   CHECK(held[0] == nearest);
   CHECK(best <= 0.04 + 1e-9);
-  // the gripper rises 20 cm: the tethered point comes within its distance of the tool point
+  // the gripper rises 20 cm and turns 90 degrees: the tethered point keeps its offset in the
+  // gripper's frame (within the tether slack), not just its distance to the tool point
+  const Vec3<double> offset = g.store().positions().col(held[0]) - inside;
   const Vec3<double> up = inside + Vec3<double>(0.0, 0.0, 0.2);
-  g.set_grasp_pose(1, pose(0.0, up));
+  const auto turned = pose(0.5 * double(EIGEN_PI), up);
+  g.set_grasp_pose(1, turned);
   abcm::SolverSettings<double> ss;
   ss.iterations = 30;
   for (int f = 0; f < 10; ++f)
     g.solve(ss);
-  CHECK((g.store().positions().col(held[0]) - up).norm() <= best + 2e-3);
+  const Vec3<double> want = turned.rotation * offset + up;
+  CHECK((g.store().positions().col(held[0]) - want).norm() <= s.tether_slack + 2e-3);
 
   const Vec3<double> far(5.0, 5.0, 5.0);
   CHECK(g.grasp_near(2, far, pose(0.0, far), s).empty());

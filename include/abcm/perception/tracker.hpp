@@ -122,6 +122,16 @@ struct TrackerSettings {
   /// garment is below the table; without it, edges pulling the top layer of a flat opening
   /// down push its bottom layer through the table.
   bool table_support = true;
+  /// Resting points (not in the paper; 0 = off): model points within this height (m) of
+  /// camera 0's table plane at the start of a frame, and not held, rest on the table. The
+  /// vision step moves them only along the table, never up: cloth lying on the table leaves it
+  /// when the cloth pulls it up (the constraint solve), not because the edges of a layer
+  /// lifted above it are near. Without it, lifting the top layer of a flat opening lifts the
+  /// hidden bottom layer with it and the opening's size S is underestimated. Off by default:
+  /// it is what makes closed-loop dressing work (docs/tracking.md: the lifted waist 10.8 mm
+  /// off instead of 54 mm with 5 mm), but on the scripted `dress` scene one seed of three lost
+  /// the opening of the waist with it.
+  Scalar table_contact = Scalar(0);
   SolverSettings<Scalar> solver = [] {
     SolverSettings<Scalar> s;
     s.iterations = 10;
@@ -211,6 +221,7 @@ class Tracker {
         !(s.icp_min_improvement > Scalar(0)) || !(s.icp_max_rotation >= Scalar(0)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
         !(s.free_space_margin >= Scalar(0)) || !(s.grasp_trust_length >= Scalar(0)) ||
+        !(s.table_contact >= Scalar(0)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
         s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
         s.foreign_edge_margin > 16 ||
@@ -299,6 +310,7 @@ class Tracker {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     prepare(garment);
+    find_resting(garment);
     check_inputs(garment, frames, count);
     predict(garment);
     for (std::size_t c = 0; c < count; ++c)
@@ -563,6 +575,7 @@ class Tracker {
         od.moved = od.moved || od.voronoi_moved > 0;
         voronoi_ran = true;
       }
+      keep_resting_down(garment, k, P);
     }
     if (settings_.free_space_margin > Scalar(0))
       for (std::size_t c = 0; c < count; ++c) {
@@ -683,21 +696,55 @@ class Tracker {
     }
   }
 
+  // Resting points in the vision step: the motion by ICP and Voronoi (from snapshot_, the
+  // positions before the frame) of opening k's points P that rest on the table keeps only its
+  // part along the table (see `table_contact`).
+  template <class DP>
+  void keep_resting_down(const Garment<Scalar>& garment, std::size_t k, Eigen::MatrixBase<DP>& P) {
+    Vec3<Scalar> n, p0;
+    if (!(settings_.table_contact > Scalar(0)) || !table_plane(n, p0)) return;
+    const Index first = garment.opening(Index(k)).component.first;
+    for (Index i = 0; i < P.cols(); ++i) {
+      if (!resting_[std::size_t(first + i)]) continue;
+      const Scalar up = n.dot(P.col(i) - snapshot_.col(first + i));
+      if (up > Scalar(0)) P.col(i) -= up * n;
+    }
+  }
+
+  // Camera 0's table plane in the model frame: unit normal `n` (up, toward the camera) and a
+  // point `p0`. False when there is no usable table plane.
+  bool table_plane(Vec3<Scalar>& n, Vec3<Scalar>& p0) const {
+    const auto& table = cameras_[0].edges.table;
+    if (!cameras_[0].edges.use_table) return false;
+    n = cameras_[0].rotation * table.normal;
+    const Scalar length = n.norm();
+    if (!(length > Scalar(0)) || !table.point.allFinite()) return false;
+    n /= length;
+    p0 = to_model(0, table.point);
+    if (n.dot(cameras_[0].translation - p0) < Scalar(0)) n = -n;  // up: toward the camera
+    return true;
+  }
+
   // Table support: every point of the garment below camera 0's table plane onto it.
   void support_on_table(Garment<Scalar>& garment) const {
-    const auto& table = cameras_[0].edges.table;
-    if (!settings_.table_support || !cameras_[0].edges.use_table) return;
-    Vec3<Scalar> n = cameras_[0].rotation * table.normal;
-    const Scalar length = n.norm();
-    if (!(length > Scalar(0)) || !table.point.allFinite()) return;
-    n /= length;
-    const Vec3<Scalar> p0 = to_model(0, table.point);
-    if (n.dot(cameras_[0].translation - p0) < Scalar(0)) n = -n;  // up: toward the camera
+    Vec3<Scalar> n, p0;
+    if (!settings_.table_support || !table_plane(n, p0)) return;
     auto& x = garment.store().positions();
     for (Index i = 0; i < x.cols(); ++i) {
       const Scalar h = n.dot(x.col(i) - p0);
       if (h < Scalar(0)) x.col(i) -= h * n;
     }
+  }
+
+  // Resting points: which points are within `table_contact` of the table (resting_).
+  void find_resting(const Garment<Scalar>& garment) {
+    const auto& x = garment.store().positions();
+    resting_.assign(std::size_t(x.cols()), 0);
+    Vec3<Scalar> n, p0;
+    if (!(settings_.table_contact > Scalar(0)) || !table_plane(n, p0)) return;
+    for (Index i = 0; i < x.cols(); ++i)
+      resting_[std::size_t(i)] =
+          n.dot(x.col(i) - p0) <= settings_.table_contact && !garment.is_held(i);
   }
 
   // 4. the table support, then the constraint solve of the whole garment (openings, skeleton,
@@ -788,6 +835,7 @@ class Tracker {
   std::vector<std::vector<PointVisibility>> visibility_;  // per opening and point, fused
   FrameDiagnostics<Scalar> diag_;
   Points3<Scalar> edge_buffer_, backup_;
+  std::vector<char> resting_;  // per store point: it rests on the table (table_contact)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> held_d2_;  // damp_near_grasp(): squared distances
   Points3<Scalar> velocity_, previous_;               // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;

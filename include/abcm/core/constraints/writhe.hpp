@@ -102,6 +102,15 @@ struct WritheConstraint {
     return result;
   }
 
+  /// @brief Sizes the calling thread's gradient workspaces for this chain (Solver::add()
+  /// calls it): the first projection that violates the bound then allocates nothing in the
+  /// thread that added the constraint (another thread grows its own once).
+  void reserve_workspace() const {
+    Points3<Scalar>& buffer = gradient_buffer();
+    if (buffer.cols() < count) buffer.resize(3, count);
+    reserve_writhe_workspace(count);
+  }
+
  private:
   static Points3<Scalar>& gradient_buffer() {
     thread_local Points3<Scalar> buffer;

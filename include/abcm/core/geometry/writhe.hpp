@@ -223,6 +223,16 @@ WritheResult<ScalarOf<Derived>> writhe_with_status(
 
 namespace detail {
 
+/// @brief The calling thread's scratch of indicatrix_area_gradient(), at least 7 n doubles:
+/// grown when a longer chain needs it, never shrunk (reserve it up front with
+/// reserve_writhe_workspace() so that the first violation of a bound allocates nothing).
+inline double* indicatrix_scratch(Index n) {
+  thread_local std::vector<double> buf;
+  const std::size_t need = 7 * static_cast<std::size_t>(n);
+  if (buf.size() < need) buf.resize(need);
+  return buf.data();
+}
+
 /// @brief Gradient of the tangent-indicatrix area (see writhe_gradient()) into G,
 /// scaled by `factor`. Zero-length segments are skipped (their neighbours meet
 /// across them); a fold-back (antiparallel consecutive segments, a
@@ -235,12 +245,10 @@ void indicatrix_area_gradient(const Eigen::MatrixBase<Derived>& P,
   const Index n = P.cols();
   G.setZero();
   if (n < 4 || !P.allFinite()) return;
-  thread_local std::vector<double> buf;
   const std::size_t m = static_cast<std::size_t>(n);
-  if (buf.size() < 7 * m) buf.resize(7 * m);
-  double* t = buf.data();       // unit tangents, 3 per segment
-  double* inv_len = t + 3 * m;  // 1 / |a_k| (0 for a skipped segment)
-  double* h = inv_len + m;      // h_k, 3 per segment: (t_next x t_k) / (1 + t_k . t_next)
+  double* t = indicatrix_scratch(n);  // unit tangents, 3 per segment
+  double* inv_len = t + 3 * m;        // 1 / |a_k| (0 for a skipped segment)
+  double* h = inv_len + m;            // h_k, 3 per segment: (t_next x t_k) / (1 + t_k . t_next)
   // Length scale for "zero-length".
   double scale2 = 0;
   Index valid = 0;
@@ -324,6 +332,14 @@ void writhe_gradient(const Eigen::MatrixBase<Derived>& P, const Eigen::MatrixBas
   ABCM_ASSERT(P.rows() == 3 && G.rows() == 3 && G.cols() == P.cols(),
               "abcm::writhe_gradient: P and G must both be 3 x N");
   detail::indicatrix_area_gradient(P, G, 1.0 / (2.0 * double(EIGEN_PI)));
+}
+
+/// @brief Sizes the calling thread's scratch of writhe() and writhe_gradient() for chains of
+/// up to `n` points, so that later calls on such chains in this thread allocate nothing.
+inline void reserve_writhe_workspace(Index n) {
+  detail::indicatrix_scratch(n);
+  detail::writhe_workspace().reserve_coords(3 * (static_cast<std::size_t>(n) + 1));
+  detail::writhe_workspace().reserve(detail::half_angle_workspace_size(n));
 }
 
 /// @brief Writhe modulo 2 by Fuller's local formula, in \f$ (-1, 1] \f$, O(N).

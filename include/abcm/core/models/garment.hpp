@@ -440,10 +440,10 @@ class Garment {
 
   /// @brief Grasp `id` at the gripper's tool point `point` (model frame), the gripper being
   /// at `pose`: the boundary points within `settings.radius` of `point` are held rigidly;
-  /// when none is that close, the nearest boundary point within `settings.reach` is tethered
-  /// to the tool point (it stays within its present distance of it: the cloth between the
-  /// fingers and the rim does not stretch). Returns the particles held (empty: nothing within
-  /// reach, no grasp made).
+  /// when none is that close, the nearest boundary point within `settings.reach` is tethered:
+  /// held at its present offset in the gripper's frame, within `settings.tether_slack` (the
+  /// fingers close on the cloth behind the rim, and the cloth between them and the rim goes
+  /// where they go). Returns the particles held (empty: nothing within reach, no grasp made).
   /// @throws std::invalid_argument for a non-finite point or pose or bad settings.
   std::vector<Index> grasp_near(int id, const Vec3<Scalar>& point, const RigidMotion<Scalar>& pose,
                                 const GraspSettings<Scalar>& settings = {}) {
@@ -472,7 +472,7 @@ class Garment {
     } else if (nearest >= 0 && best <= settings.reach) {
       // a tether: the target is the tool point, the slack the present distance
       GraspConstraint<Scalar> c = GraspConstraint<Scalar>::hold(
-          nearest, point, pose.rotation, pose.translation, best + settings.slack, id, cs);
+          nearest, x.col(nearest), pose.rotation, pose.translation, settings.tether_slack, id, cs);
       add_grasp_constraint(c);
       held.push_back(nearest);
     }
@@ -623,7 +623,7 @@ class Garment {
     if (!pose.rotation.allFinite() || !pose.translation.allFinite())
       throw std::invalid_argument("abcm::Garment: non-finite grasp pose");
     if (!(s.slack >= Scalar(0)) || !(s.radius >= Scalar(0)) || !(s.reach >= Scalar(0)) ||
-        !(s.strength > Scalar(0) && s.strength <= Scalar(1)))
+        !(s.tether_slack >= Scalar(0)) || !(s.strength > Scalar(0) && s.strength <= Scalar(1)))
       throw std::invalid_argument("abcm::Garment: bad grasp settings");
   }
   void add_grasp_constraint(const GraspConstraint<Scalar>& c) { solver_.add(c); }

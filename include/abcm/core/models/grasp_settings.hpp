@@ -14,8 +14,12 @@ struct GraspSettings {
   /// (Garment::grasp_near(); about the fingers' width).
   Scalar radius = Scalar(0.015);
   /// When no boundary point is within `radius`, the nearest one within `reach` is tethered
-  /// to the grasp point instead (it keeps at most its present distance from it).
+  /// instead: it keeps its present offset in the gripper's frame, within `tether_slack`.
   Scalar reach = Scalar(0.08);
+  /// How far a tethered point may move from its offset before it is pulled back (m). (A
+  /// tether that only bounded the distance to the grasp point let the rim hang anywhere on
+  /// that sphere: in closed-loop dressing the lifted waist then trailed the gripper by 4-5 cm.)
+  Scalar tether_slack = Scalar(0.005);
   /// How far a held point may move from its target before it is pulled back (the slack
   /// radius of GraspConstraint; 0 = held rigidly).
   Scalar slack = Scalar(0);

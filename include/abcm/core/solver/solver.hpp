@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../constraints/constraint.hpp"
@@ -47,6 +48,12 @@ template <class T, class... Ts>
 constexpr bool is_one_of() {
   return (std::is_same_v<T, Ts> || ...);
 }
+/// True when constraint type C has a `reserve_workspace() const` member.
+template <class C, class = void>
+struct has_reserve_workspace : std::false_type {};
+template <class C>
+struct has_reserve_workspace<C, std::void_t<decltype(std::declval<const C&>().reserve_workspace())>>
+    : std::true_type {};
 }  // namespace detail
 
 /// @brief Gauss-Seidel position-based solver over a fixed list of constraint types.
@@ -84,7 +91,9 @@ class Solver {
   static constexpr bool holds = detail::is_one_of<C, Constraints...>();
 
   /// @brief Adds a constraint; its type must be one of `Constraints`. Constraints of
-  /// one type are projected in the order they were added.
+  /// one type are projected in the order they were added. A constraint type with a
+  /// `reserve_workspace() const` member (WritheConstraint) sizes its scratch here, so that
+  /// solving allocates nothing.
   template <class C>
   void add(const C& constraint) {
     static_assert(holds<C>, "abcm::Solver::add: this solver does not hold that constraint type");
@@ -95,6 +104,7 @@ class Solver {
       if (p + 1 > particles_needed_) particles_needed_ = p + 1;
     }
     std::get<std::vector<C>>(constraints_).push_back(constraint);
+    if constexpr (detail::has_reserve_workspace<C>::value) constraint.reserve_workspace();
   }
 
   /// @brief All constraints of type `C`, in projection order (mutable: change strengths

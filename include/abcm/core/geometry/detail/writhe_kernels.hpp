@@ -232,15 +232,26 @@ inline bool writhe_use_avx2() {
 /// ABCM_NO_RUNTIME_DISPATCH to disable).
 /// @return \f$ \sum_{i<j} (\text{half-angle sums}) \f$; Wr is \f$ -\f$ this \f$
 /// / \pi \f$.
+constexpr Index kHalfAngleLanes = 8;  ///< SIMD lanes the pair-term buffer is padded for
+/// Capacity of the pair-term buffer of writhe_half_angle_sum() for N points.
+inline Index half_angle_capacity(Index n) {
+  return 2048 + n + kHalfAngleLanes;
+}
+/// Doubles of the workspace writhe_half_angle_sum() uses for N points.
+inline std::size_t half_angle_workspace_size(Index n) {
+  return 8 * (static_cast<std::size_t>(n) + 1) +
+         2 * static_cast<std::size_t>(half_angle_capacity(n));
+}
+
 inline double writhe_half_angle_sum(const double* x, const double* y, const double* z, Index n) {
   if (n < 4) return 0.0;
-  constexpr Index kLanes = 8;
+  constexpr Index kLanes = kHalfAngleLanes;
   const std::size_t m = static_cast<std::size_t>(n) + 1;
   // Pair terms of consecutive rows are buffered and multiplied in one stream
   // (no per-row padding); the buffer is flushed when the next row might not
   // fit.
-  const Index capacity = 2048 + n + kLanes;
-  double* base = writhe_workspace().reserve(8 * m + 2 * static_cast<std::size_t>(capacity));
+  const Index capacity = half_angle_capacity(n);
+  double* base = writhe_workspace().reserve(half_angle_workspace_size(n));
   double* ax = base;
   double* ay = ax + m;
   double* az = ay + m;
