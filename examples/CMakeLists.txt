@@ -8,6 +8,13 @@ target_link_libraries(abcm_cli PRIVATE abcm::abcm abcm::io abcm::sim abcm::perce
                                        abcm::init abcm::robot Threads::Threads)
 target_compile_definitions(abcm_cli PRIVATE ABCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 abcm_set_warnings(abcm_cli)
+# `abcm sim --rosbag` when librosbag is found (cmake/abcmRos.cmake); the tool builds without.
+include(abcmRos)
+if(ABCM_ROS_BAG)
+  target_link_libraries(abcm_cli PRIVATE abcm_ros_bag)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_sim.cpp PROPERTIES
+                              COMPILE_DEFINITIONS ABCM_CLI_ROSBAG=1)
+endif()
 
 # Small single-file examples: examples/<name>.cpp -> example_<name>.
 file(GLOB _examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -30,4 +37,9 @@ if(ABCM_BUILD_TESTS)
   add_test(NAME cli:same_world
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/cli_same_world.sh $<TARGET_FILE:abcm_cli>)
   set_tests_properties(cli:same_world PROPERTIES LABELS cli TIMEOUT 120)
+endif()
+
+# The ROS1 node abcm_tracker_node, its launch file and loopback test (examples/ros, docs/ros.md).
+if(ABCM_ROS_NODE)
+  add_subdirectory(ros)
 endif()

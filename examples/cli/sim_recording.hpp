@@ -28,50 +28,77 @@ inline io::Image8 hand_mask(const sim::LabelImage& label) {
 /// Called after each written frame with the frame and its folder.
 using RecordingCallback = std::function<void(const sim::Frame<double>&, const std::string&)>;
 
+/// @brief Writes a simulated recording frame by frame into DIR: DIR/camera.json when opened,
+/// DIR/frame_NNNN/{color.png, depth.png, cloud.pcd, mask.png} per frame and
+/// DIR/ground_truth.json at finish().
+class RecordingWriter {
+ public:
+  /// @brief Creates `out` and writes camera.json for the scenario `sim` built from `opt`.
+  RecordingWriter(const TrackOptions& opt, const sim::Scenario<double>& sim, std::string out,
+                  io::PcdEncoding encoding = io::PcdEncoding::binary)
+      : out_(std::move(out)), encoding_(encoding) {
+    const sim::ScenarioOptions<double> so = scenario_options(opt);
+    std::filesystem::create_directories(out_);
+    io::write_json(out_ + "/camera.json", sim::camera_to_json(sim.camera(), &so.noise));
+    truth_.set("format", "abcm-sim-ground-truth");
+    truth_.set("format_version", sim::kTruthFormatVersion);
+    truth_.set("category", opt.category);
+    truth_.set("size", opt.size);
+    truth_.set("scenario", opt.scenario);
+    truth_.set("seed", static_cast<double>(opt.seed));
+    truth_.set("background", opt.background);
+    truth_.set("camera", opt.camera);
+    truth_.set("show_hand", opt.show_hand);
+    truth_.set("frame_rate", so.frame_rate);
+    truth_.set("entry_opening", sim.garment_template().entry_opening);
+    truth_.set("frame_layout", "frame_%04d/{color.png,depth.png,cloud.pcd,mask.png}");
+  }
+
+  /// @brief Writes one frame's files; returns its folder DIR/frame_NNNN.
+  std::string write(const sim::Frame<double>& frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%04d", frame.index);
+    const std::string dir = out_ + "/" + name;
+    std::filesystem::create_directories(dir);
+    io::write_png(dir + "/color.png", frame.color);
+    io::write_depth_png(dir + "/depth.png", frame.depth);
+    io::write_pcd(dir + "/cloud.pcd", frame.cloud, encoding_);
+    io::write_png(dir + "/mask.png", hand_mask(frame.label));
+    io::Json fj = sim::frame_truth_to_json(frame.truth);
+    fj.set("directory", std::string(name));
+    frames_.push_back(fj);
+    return dir;
+  }
+
+  /// Writes DIR/ground_truth.json with the frames written so far.
+  void finish() {
+    truth_.set("frames", frames_);
+    io::write_json(out_ + "/ground_truth.json", truth_, 1);
+  }
+
+ private:
+  std::string out_;
+  io::PcdEncoding encoding_;
+  io::Json truth_ = io::Json::object();
+  io::Json frames_ = io::Json::array();
+};
+
 /// @brief Simulates `frames` frames (frame 0 and frames - 1 steps) of the world of `opt`
 /// (scenario_options(): the world `abcm track` simulates with the same options) and writes
-/// DIR/camera.json, DIR/ground_truth.json and DIR/frame_NNNN/{color.png, depth.png,
-/// cloud.pcd, mask.png}.
+/// them with a RecordingWriter into `out`.
 inline void write_sim_recording(const TrackOptions& opt, int frames, const std::string& out,
                                 io::PcdEncoding encoding = io::PcdEncoding::binary,
                                 const RecordingCallback& on_frame = {}) {
-  const sim::ScenarioOptions<double> so = scenario_options(opt);
-  sim::Scenario<double> sim(opt.category, opt.scenario, opt.seed, so);
-  std::filesystem::create_directories(out);
-  io::write_json(out + "/camera.json", sim::camera_to_json(sim.camera(), &so.noise));
-  io::Json truth = io::Json::object();
-  truth.set("format", "abcm-sim-ground-truth");
-  truth.set("format_version", sim::kTruthFormatVersion);
-  truth.set("category", opt.category);
-  truth.set("size", opt.size);
-  truth.set("scenario", opt.scenario);
-  truth.set("seed", static_cast<double>(opt.seed));
-  truth.set("background", opt.background);
-  truth.set("camera", opt.camera);
-  truth.set("show_hand", opt.show_hand);
-  truth.set("frame_rate", so.frame_rate);
-  truth.set("entry_opening", sim.garment_template().entry_opening);
-  truth.set("frame_layout", "frame_%04d/{color.png,depth.png,cloud.pcd,mask.png}");
-  io::Json all = io::Json::array();
+  sim::Scenario<double> sim(opt.category, opt.scenario, opt.seed, scenario_options(opt));
+  RecordingWriter writer(opt, sim, out, encoding);
   sim::Frame<double> frame;
   for (int f = 0; f < frames; ++f) {
     if (f > 0) sim.advance();
     sim.render(frame);
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%04d", f);
-    const std::string dir = out + "/" + name;
-    std::filesystem::create_directories(dir);
-    io::write_png(dir + "/color.png", frame.color);
-    io::write_depth_png(dir + "/depth.png", frame.depth);
-    io::write_pcd(dir + "/cloud.pcd", frame.cloud, encoding);
-    io::write_png(dir + "/mask.png", hand_mask(frame.label));
-    io::Json fj = sim::frame_truth_to_json(frame.truth);
-    fj.set("directory", std::string(name));
-    all.push_back(fj);
+    const std::string dir = writer.write(frame);
     if (on_frame) on_frame(frame, dir);
   }
-  truth.set("frames", all);
-  io::write_json(out + "/ground_truth.json", truth, 1);
+  writer.finish();
 }
 
 }  // namespace abcm::cli

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Issue 14, item 3: abcm_tracker_node on loopback. Starts its own roscore (roslaunch on a free
+# local port, ROS_HOME and ROS_LOG_DIR in a temporary folder) with the node from its launch
+# file, plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with abcm_bag_check and
+# checks the published openings against the bag's ground truth: their mean boundary error must
+# be that of `abcm track` on the same frames (within TOL mm), every frame must be answered.
+# Prints the node's rate (frames/s, transport included). roscore and its children are stopped
+# on every exit. Exit 77 (CTest: skipped) when the ROS tools are not installed.
+#   tests/ros/node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR
+# Environment: ABCM_ROS_TEST_FRAMES (default 60), ABCM_ROS_TEST_SEED (default 3),
+#   ABCM_ROS_TEST_TOL (mm, default 0.1).
+set -euo pipefail
+abcm=${1:?usage: node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR}
+check=${2:?usage: node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR}
+package=${3:?usage: node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR}
+frames=${ABCM_ROS_TEST_FRAMES:-60}
+seed=${ABCM_ROS_TEST_SEED:-3}
+tol=${ABCM_ROS_TEST_TOL:-0.1}
+for tool in roslaunch rosmaster python3; do
+  if ! command -v "$tool" >/dev/null 2>&1; then
+    echo "SKIP: $tool not found (Debian: python3-roslaunch python3-rosmaster rosout; .ci/install-deps)"
+    exit 77
+  fi
+done
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/abcm_ros_loopback_XXXXXX")
+launch_pid=""
+cleanup() {
+  local rc=$?
+  if [ -n "$launch_pid" ]; then
+    # roslaunch stops the node, rosout and the master on SIGINT; anything left in its process
+    # group (setsid below) is killed after 10 s
+    kill -INT "$launch_pid" 2>/dev/null || true
+    for _ in $(seq 100); do kill -0 "$launch_pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL -- "-$launch_pid" 2>/dev/null || true
+  fi
+  if [ $rc -ne 0 ] && [ -f "$work/launch.log" ]; then
+    echo "--- roslaunch log (last 30 lines)"; tail -30 "$work/launch.log"
+  fi
+  rm -rf "$work"
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_HOSTNAME=127.0.0.1
+export ROS_HOME="$work/ros_home" ROS_LOG_DIR="$work/ros_log" ROS_PACKAGE_PATH="$package"
+unset ROS_IP
+
+# the bag (frames 0..N), the model (the truth of frame 0) and the reference (frames 1..N)
+t0=$(date +%s.%N)
+"$abcm" sim --garment pants --scenario lift --seed "$seed" --frames $((frames + 1)) \
+  --rosbag "$work/lift.bag" >"$work/sim.log"
+"$abcm" sim --garment pants --scenario lift --seed "$seed" --frames 1 --out "$work/model" \
+  >/dev/null
+"$abcm" track --garment pants --scenario lift --seed "$seed" --frames "$frames" \
+  --out "$work/metrics.json" >"$work/track.log"
+t1=$(date +%s.%N)
+echo "ok   bag of $((frames + 1)) frames ($(du -m "$work/lift.bag" | cut -f1) MB), model and abcm track reference ($(grep '^summary' "$work/track.log"))"
+
+# roscore (roslaunch starts the master and rosout on the port: none runs there) and the node
+setsid roslaunch -p "$port" abcm abcm_tracker.launch model:="$work/model/ground_truth.json" \
+  use_mask:=true >"$work/launch.log" 2>&1 &
+launch_pid=$!
+"$check" --bag "$work/lift.bag" --mask --reference "$work/metrics.json" --tolerance-mm "$tol" \
+  --timeout 30 --out "$work/check.json" | tee "$work/check.log"
+t2=$(date +%s.%N)
+grep -q "tracked openings received, 0 missing" "$work/check.log" ||
+  { echo "FAIL: the node did not answer every frame"; exit 1; }
+echo "ok   node matches abcm track on $frames frames; bag and reference $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s, roscore + node + check $(awk "BEGIN { printf \"%.1f\", $t2 - $t1 }") s"
