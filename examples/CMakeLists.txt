@@ -10,10 +10,11 @@ target_compile_definitions(abcm_cli PRIVATE ABCM_SOURCE_DIR="${PROJECT_SOURCE_DI
 abcm_set_warnings(abcm_cli)
 # `abcm sim --rosbag` when librosbag is found (cmake/abcmRos.cmake); the tool builds without.
 include(abcmRos)
-if(ABCM_ROS_BAG)
-  target_link_libraries(abcm_cli PRIVATE abcm_ros_bag)
+if(ABCM_ROS_BAG)  # only cmd_sim.cpp includes rosbag (and the ament folders of its bag.h)
+  target_link_libraries(abcm_cli PRIVATE ${ABCM_ROS_BAG_LIBRARIES})
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_sim.cpp PROPERTIES
-                              COMPILE_DEFINITIONS ABCM_CLI_ROSBAG=1)
+                              COMPILE_DEFINITIONS ABCM_CLI_ROSBAG=1
+                              INCLUDE_DIRECTORIES "${ABCM_ROS_BAG_INCLUDE_DIRS}")
 endif()
 
 # Small single-file examples: examples/<name>.cpp -> example_<name>.

@@ -151,7 +151,9 @@ int run(const std::vector<std::string>& args) {
   };
   std::vector<Played> played;
   int index = 0;
+  bool stalled = false;
   auto play = [&](const BagFrame& f) {
+    if (stalled) return;
     if (!f.cloud || !f.info || !f.truth)
       throw std::invalid_argument("bag frame " + std::to_string(index) +
                                   " lacks the cloud, camera info or truth");
@@ -169,8 +171,8 @@ int run(const std::vector<std::string>& args) {
       played.push_back({index, f.stamp, f.truth, sent});
       if (rate > 0)
         std::this_thread::sleep_until(sent + std::chrono::duration<double>(1.0 / rate));
-      else
-        collector.wait(f.stamp, timeout, nullptr);
+      else if (!collector.wait(f.stamp, timeout, nullptr))
+        stalled = true;  // the node did not answer: stop playing
     }
     ++index;
   };
@@ -231,14 +233,15 @@ int run(const std::vector<std::string>& args) {
               latency);
   std::printf("boundary error %.3f mm mean, S error %.4f", summary.error_mean,
               summary.s_error_mean);
-  bool ok = missing == 0 || rate > 0;
+  bool ok = !stalled && (missing == 0 || rate > 0);
   if (reference) {
     const double diff = std::abs(summary.error_mean - summary.reference_mean);
     std::printf(
         "; abcm track %.3f mm mean: difference %.4f mm (tolerance %.3f), largest "
         "opening-frame difference %.3f mm",
         summary.reference_mean, diff, tolerance, summary.max_frame_diff);
-    ok = ok && diff <= tolerance && rate == 0;
+    // at a fixed rate the node may drop frames: other frames than abcm track's, not compared
+    if (rate == 0) ok = ok && diff <= tolerance;
   }
   std::printf("\n");
   if (!out.empty()) {

@@ -2,8 +2,8 @@
 /// @file abcm_tracker_node.cpp
 /// @brief abcm_tracker_node: the ROS1 garment-opening tracker (tracker_node.hpp, docs/ros.md).
 ///
-///   rosrun abcm abcm_tracker_node points:=/camera/depth_registered/points \
-///     camera_info:=/camera/rgb/camera_info _model:=model.json
+///   rosrun abcm abcm_tracker_node _model:=model.json
+///       points:=/camera/depth_registered/points camera_info:=/camera/rgb/camera_info
 #include <ros/ros.h>
 
 #include <exception>

@@ -115,6 +115,13 @@ case "$cmd" in
     printf 'x' >"$work/file"
     expect 1 "error|exists|directory|Not a directory|cannot" -- \
       sim --garment pants --scenario lift --out "$work/file/sub" --frames 1
+    # --rosbag: an unwritable bag is an error (exit 1); without librosbag, a usage error
+    if "$abcm" sim --garment pants --scenario lift --frames 1 --rosbag "$work/ok.bag" >/dev/null 2>&1; then
+      expect 1 "abcm sim: .*(Error|error|open|directory)" -- \
+        sim --garment pants --scenario lift --frames 1 --rosbag "$work/file/x.bag"
+    else
+      expect 2 "built without librosbag" -- sim --garment pants --scenario lift --rosbag "$work/x.bag"
+    fi
     ;;
   track)
     expect 2 "are required" -- track

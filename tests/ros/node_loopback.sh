@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Issue 14, item 3: abcm_tracker_node on loopback. Starts its own roscore (roslaunch on a free
-# local port, ROS_HOME and ROS_LOG_DIR in a temporary folder) with the node from its launch
-# file, plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with abcm_bag_check and
+# Issue 14, item 3: abcm_tracker_node on loopback. Starts its own ROS master (rosmaster on a
+# free local port, ROS_HOME and ROS_LOG_DIR in a temporary folder) and the node from its launch
+# file (roslaunch --wait), plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with abcm_bag_check and
 # checks the published openings against the bag's ground truth: their mean boundary error must
 # be that of `abcm track` on the same frames (within TOL mm), every frame must be answered.
-# Prints the node's rate (frames/s, transport included). roscore and its children are stopped
+# Prints the node's rate (frames/s, transport included). The master, roslaunch and the node are stopped
 # on every exit. Exit 77 (CTest: skipped) when the ROS tools are not installed.
 #   tests/ros/node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR
 # Environment: ABCM_ROS_TEST_FRAMES (default 60), ABCM_ROS_TEST_SEED (default 3),
@@ -24,16 +24,19 @@ for tool in roslaunch rosmaster python3; do
 done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/abcm_ros_loopback_XXXXXX")
-launch_pid=""
+launch_pid="" master_pid=""
+# stop_group PID: SIGINT to the leader (roslaunch stops its node on it), then, after at most
+# 10 s, SIGKILL to whatever is left of its process group (each is started with setsid)
+stop_group() {
+  [ -n "$1" ] || return 0
+  kill -INT "$1" 2>/dev/null || true
+  for _ in $(seq 100); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL -- "-$1" 2>/dev/null || true
+}
 cleanup() {
   local rc=$?
-  if [ -n "$launch_pid" ]; then
-    # roslaunch stops the node, rosout and the master on SIGINT; anything left in its process
-    # group (setsid below) is killed after 10 s
-    kill -INT "$launch_pid" 2>/dev/null || true
-    for _ in $(seq 100); do kill -0 "$launch_pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL -- "-$launch_pid" 2>/dev/null || true
-  fi
+  stop_group "$launch_pid"
+  stop_group "$master_pid"
   if [ $rc -ne 0 ] && [ -f "$work/launch.log" ]; then
     echo "--- roslaunch log (last 30 lines)"; tail -30 "$work/launch.log"
   fi
@@ -59,8 +62,10 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 echo "ok   bag of $((frames + 1)) frames ($(du -m "$work/lift.bag" | cut -f1) MB), model and abcm track reference ($(grep '^summary' "$work/track.log"))"
 
-# roscore (roslaunch starts the master and rosout on the port: none runs there) and the node
-setsid roslaunch -p "$port" abcm abcm_tracker.launch model:="$work/model/ground_truth.json" \
+# the master, then the node from the launch file once the master answers
+setsid rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
+master_pid=$!
+setsid roslaunch --wait abcm abcm_tracker.launch model:="$work/model/ground_truth.json" \
   use_mask:=true >"$work/launch.log" 2>&1 &
 launch_pid=$!
 "$check" --bag "$work/lift.bag" --mask --reference "$work/metrics.json" --tolerance-mm "$tol" \
@@ -68,4 +73,4 @@ launch_pid=$!
 t2=$(date +%s.%N)
 grep -q "tracked openings received, 0 missing" "$work/check.log" ||
   { echo "FAIL: the node did not answer every frame"; exit 1; }
-echo "ok   node matches abcm track on $frames frames; bag and reference $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s, roscore + node + check $(awk "BEGIN { printf \"%.1f\", $t2 - $t1 }") s"
+echo "ok   node matches abcm track on $frames frames; bag and reference $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s, master + node + check $(awk "BEGIN { printf \"%.1f\", $t2 - $t1 }") s"
