@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 14, item 3: abcm_tracker_node on loopback. Starts its own ROS master (rosmaster on a
 # free local port, ROS_HOME and ROS_LOG_DIR in a temporary folder) and the node from its launch
-# file (roslaunch --wait), plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with abcm_bag_check and
+# file (roslaunch), plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with abcm_bag_check and
 # checks the published openings against the bag's ground truth: their mean boundary error must
 # be that of `abcm track` on the same frames (within TOL mm), every frame must be answered.
 # Prints the node's rate (frames/s, transport included). The master, roslaunch and the node are stopped
@@ -24,7 +24,21 @@ for tool in roslaunch rosmaster python3; do
 done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/abcm_ros_loopback_XXXXXX")
-launch_pid="" master_pid=""
+launch_pid="" master_pid="" node_pid=""
+# ros_pid NAME: the pid of the ROS node NAME (from the master and the node's XML-RPC API), or
+# nothing; master: the master's pid
+ros_pid() {
+  python3 - "$1" <<'PY' 2>/dev/null || true
+import os, sys, xmlrpc.client
+master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
+if sys.argv[1] == "master":
+    print(master.getPid("/node_loopback")[2])
+else:
+    code, _, uri = master.lookupNode("/node_loopback", sys.argv[1])
+    if code == 1:
+        print(xmlrpc.client.ServerProxy(uri).getPid("/node_loopback")[2])
+PY
+}
 # stop_group PID: SIGINT to the leader (roslaunch stops its node on it), then, after at most
 # 10 s, SIGKILL to whatever is left of its process group (each is started with setsid)
 stop_group() {
@@ -35,7 +49,10 @@ stop_group() {
 }
 cleanup() {
   local rc=$?
+  if [ -n "$launch_pid" ]; then node_pid=$(ros_pid /abcm_tracker); fi
   stop_group "$launch_pid"
+  # roslaunch runs the node in a session of its own: kill it if roslaunch did not
+  if [ -n "$node_pid" ]; then kill -KILL "$node_pid" 2>/dev/null || true; fi
   stop_group "$master_pid"
   if [ $rc -ne 0 ] && [ -f "$work/launch.log" ]; then
     echo "--- roslaunch log (last 30 lines)"; tail -30 "$work/launch.log"
@@ -49,6 +66,7 @@ trap 'exit 130' INT TERM
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_HOSTNAME=127.0.0.1
 export ROS_HOME="$work/ros_home" ROS_LOG_DIR="$work/ros_log" ROS_PACKAGE_PATH="$package"
+export PYTHONUNBUFFERED=1
 unset ROS_IP
 
 # the bag (frames 0..N), the model (the truth of frame 0) and the reference (frames 1..N)
@@ -62,11 +80,14 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 echo "ok   bag of $((frames + 1)) frames ($(du -m "$work/lift.bag" | cut -f1) MB), model and abcm track reference ($(grep '^summary' "$work/track.log"))"
 
-# the master, then the node from the launch file once the master answers
-setsid rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
+# the master, then (once it answers: Debian's roslaunch --wait hangs) the node from the launch
+# file
+setsid rosmaster --core -p "$port" </dev/null >"$work/master.log" 2>&1 &
 master_pid=$!
-setsid roslaunch --wait abcm abcm_tracker.launch model:="$work/model/ground_truth.json" \
-  use_mask:=true >"$work/launch.log" 2>&1 &
+for _ in $(seq 200); do [ -n "$(ros_pid master)" ] && break; sleep 0.1; done
+[ -n "$(ros_pid master)" ] || { echo "FAIL: the master did not start"; cat "$work/master.log"; exit 1; }
+setsid roslaunch abcm abcm_tracker.launch model:="$work/model/ground_truth.json" \
+  use_mask:=true </dev/null >"$work/launch.log" 2>&1 &
 launch_pid=$!
 "$check" --bag "$work/lift.bag" --mask --reference "$work/metrics.json" --tolerance-mm "$tol" \
   --timeout 30 --out "$work/check.json" | tee "$work/check.log"
