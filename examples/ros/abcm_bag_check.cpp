@@ -53,18 +53,26 @@ const char* const kUsage =
 
 using Clock = std::chrono::steady_clock;
 
-/// The node's openings as they arrive, by stamp.
+/// The stamp of a node output: its markers' (all alike) or its header's.
+ros::Time stamp_of(const visualization_msgs::MarkerArray& m) {
+  return m.markers.empty() ? ros::Time() : m.markers.front().header.stamp;
+}
+ros::Time stamp_of(const sensor_msgs::PointCloud2& m) {
+  return m.header.stamp;
+}
+
+/// A node's output messages of type M as they arrive, by stamp.
+template <class M>
 class Collector {
  public:
-  void on_markers(const visualization_msgs::MarkerArrayConstPtr& m) {
-    if (m->markers.empty()) return;
+  using Ptr = boost::shared_ptr<const M>;
+  void on_message(const Ptr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    received_[m->markers.front().header.stamp] = {m, Clock::now()};
+    received_[stamp_of(*m)] = {m, Clock::now()};
     changed_.notify_all();
   }
-  /// Waits up to `timeout` for the openings of `stamp`; null when they did not come.
-  visualization_msgs::MarkerArrayConstPtr wait(const ros::Time& stamp, double timeout,
-                                               Clock::time_point* when) {
+  /// Waits up to `timeout` for the message of `stamp`; null when it did not come.
+  Ptr wait(const ros::Time& stamp, double timeout, Clock::time_point* when) {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait_for(lock, std::chrono::duration<double>(timeout),
                       [&] { return received_.count(stamp) > 0 || !ros::ok(); });
@@ -77,8 +85,7 @@ class Collector {
  private:
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<ros::Time, std::pair<visualization_msgs::MarkerArrayConstPtr, Clock::time_point>>
-      received_;
+  std::map<ros::Time, std::pair<Ptr, Clock::time_point>> received_;
 };
 
 /// The messages of one frame (one stamp) of the bag.
@@ -127,13 +134,17 @@ int run(const std::vector<std::string>& args) {
   ros::Publisher mask_pub = nh.advertise<sensor_msgs::Image>(names.mask, 2);
   ros::Publisher tf = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
   ros::Publisher tf_static = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
-  Collector collector;
-  ros::Subscriber sub = nh.subscribe(node + "/openings", 10, &Collector::on_markers, &collector);
+  Collector<visualization_msgs::MarkerArray> collector;
+  Collector<sensor_msgs::PointCloud2> states;
+  ros::Subscriber sub = nh.subscribe(
+      node + "/openings", 10, &Collector<visualization_msgs::MarkerArray>::on_message, &collector);
+  ros::Subscriber state_sub =
+      nh.subscribe(node + "/state", 10, &Collector<sensor_msgs::PointCloud2>::on_message, &states);
   ros::AsyncSpinner spinner(1);
   spinner.start();
   if (!wait_until(timeout, [&] {
         return points.getNumSubscribers() > 0 && sub.getNumPublishers() > 0 &&
-               (!mask || mask_pub.getNumSubscribers() > 0);
+               state_sub.getNumPublishers() > 0 && (!mask || mask_pub.getNumSubscribers() > 0);
       })) {
     std::fprintf(stderr, "abcm_bag_check: the node %s did not connect within %.0f s\n",
                  node.c_str(), timeout);
@@ -170,7 +181,9 @@ int run(const std::vector<std::string>& args) {
     } else {
       played.push_back({index, f.stamp, f.truth, sent});
       if (rate > 0)
-        std::this_thread::sleep_until(sent + std::chrono::duration<double>(1.0 / rate));
+        std::this_thread::sleep_until(
+            played.front().sent + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(double(played.size()) / rate)));
       else if (!collector.wait(f.stamp, timeout, nullptr))
         stalled = true;  // the node did not answer: stop playing
     }
@@ -211,6 +224,10 @@ int run(const std::vector<std::string>& args) {
       continue;
     }
     auto c = abcm::ros_node::check_frame(*m, *played[i].truth, played[i].index);
+    const auto st = states.wait(played[i].stamp, 1.0, nullptr);
+    if (!st)
+      throw std::invalid_argument("no state message for frame " + std::to_string(played[i].index));
+    c.state_diff = abcm::ros_node::check_state(*st, *m);
     c.latency_ms = std::chrono::duration<double, std::milli>(got - played[i].sent).count();
     checked.push_back(c);
     last = std::max(last, got);
@@ -218,22 +235,31 @@ int run(const std::vector<std::string>& args) {
   spinner.stop();
   if (played.empty()) throw std::invalid_argument("the bag has no frame after the skipped ones");
   const auto summary = abcm::ros_node::summarise_check(checked, reference ? &*reference : nullptr);
+  // lockstep: wall time from the first tracked cloud sent to the last openings received (the
+  // checker's reading of the bag between frames included); the latency (cloud sent ->
+  // openings received: transport, tracking, publishing) bounds what the node could do alone
   const double seconds =
       checked.empty() ? 0 : std::chrono::duration<double>(last - played.front().sent).count();
+  const double play_seconds =
+      std::chrono::duration<double>(played.back().sent - played.front().sent).count();
   double latency = 0;
   for (const auto& c : checked)
     latency += c.latency_ms / double(checked.size());
   std::printf(
       "abcm_bag_check: %s, %zu frames played (%s), %zu tracked openings received, %d "
-      "missing\n",
+      "missing%s\n",
       bag_path.c_str(), played.size(), rate > 0 ? "fixed rate" : "lockstep", checked.size(),
-      missing);
-  std::printf("node: %.1f frames/s (%zu frames in %.3f s), latency %.2f ms mean\n",
-              seconds > 0 ? double(checked.size()) / seconds : 0.0, checked.size(), seconds,
-              latency);
+      missing, stalled ? " (the node stopped answering)" : "");
+  if (rate > 0)
+    std::printf("played at %.1f frames/s (asked %.1f); ", (played.size() - 1) / play_seconds, rate);
+  std::printf(
+      "node: %.1f frames/s (%zu frames in %.3f s), latency %.2f ms mean (1000 / latency = "
+      "%.1f frames/s)\n",
+      seconds > 0 ? double(checked.size()) / seconds : 0.0, checked.size(), seconds, latency,
+      latency > 0 ? 1000 / latency : 0.0);
   std::printf("boundary error %.3f mm mean, S error %.4f", summary.error_mean,
               summary.s_error_mean);
-  bool ok = !stalled && (missing == 0 || rate > 0);
+  bool ok = !stalled && (missing == 0 || rate > 0) && summary.state_diff < 1e-4;
   if (reference) {
     const double diff = std::abs(summary.error_mean - summary.reference_mean);
     std::printf(
@@ -243,7 +269,8 @@ int run(const std::vector<std::string>& args) {
     // at a fixed rate the node may drop frames: other frames than abcm track's, not compared
     if (rate == 0) ok = ok && diff <= tolerance;
   }
-  std::printf("\n");
+  std::printf("\nstate: largest difference to the opening markers %.2g (S, writhe, centre in m)\n",
+              summary.state_diff);
   if (!out.empty()) {
     using abcm::io::Json;
     Json frames = Json::array();

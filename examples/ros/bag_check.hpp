@@ -5,12 +5,16 @@
 /// the summary against `abcm track`'s metrics.json of the same frames.
 #pragma once
 
+#include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <abcm/core/geometry/polygon.hpp>
+#include <abcm/core/geometry/writhe.hpp>
 #include <abcm/io/json.hpp>
 #include <abcm/perception/metrics.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +30,7 @@ struct CheckedFrame {
   std::vector<double> error_mm;    ///< perception::boundary_error, mm
   std::vector<double> s, s_true;   ///< relative opening size (Eq. 26) of model and truth
   double latency_ms = 0;           ///< from publishing the cloud to receiving the openings
+  double state_diff = 0;           ///< check_state() of the frame's state message
 };
 
 /// @brief Compares the opening markers of `tracked` with those of `truth` (same names, any
@@ -52,6 +57,44 @@ inline CheckedFrame check_frame(const visualization_msgs::MarkerArray& tracked,
   return c;
 }
 
+/// @brief Checks a node's state message against its opening markers of the same stamp: one
+/// state point per opening marker (point k = marker id k), the fields of init_state(), S and
+/// writhe those of the marker's loop, the centre its mean, the flags 0 or 1. Returns the
+/// largest difference of S, writhe and centre (m) found: float rounding, when all is well.
+/// @throws std::invalid_argument for a state of another layout or size, or a flag not 0 / 1.
+inline double check_state(const sensor_msgs::PointCloud2& state,
+                          const visualization_msgs::MarkerArray& tracked) {
+  std::size_t openings = 0;
+  for (const auto& m : tracked.markers)
+    openings += m.ns == kOpeningsNs ? 1 : 0;
+  if (state.width != openings || state.height != 1 ||
+      state.fields.size() != std::size_t(kStateValues))
+    throw std::invalid_argument("state cloud of " + std::to_string(state.width) + " x " +
+                                std::to_string(state.height) + " points for " +
+                                std::to_string(openings) + " openings");
+  for (int f = 3; f < kStateValues; ++f)
+    if (state.fields[std::size_t(f)].name != kStateFields[f - 3])
+      throw std::invalid_argument("state field " + std::to_string(f) + " is '" +
+                                  state.fields[std::size_t(f)].name + "', expected '" +
+                                  kStateFields[f - 3] + "'");
+  double worst = 0;
+  for (const auto& m : tracked.markers) {
+    if (m.ns != kOpeningsNs) continue;
+    const OpeningState st = state_of(state, std::size_t(m.id));
+    const Points3<double> P = loop_of(m);
+    worst =
+        std::max({worst, std::abs(st.s - relative_opening_size(P)), std::abs(st.writhe - writhe(P)),
+                  (st.centre - P.rowwise().mean()).cwiseAbs().maxCoeff()});
+    float flags[2];
+    std::memcpy(flags, state.data.data() + std::size_t(m.id) * state.point_step + 20, 8);
+    for (float v : flags)
+      if (v != 0.f && v != 1.f)
+        throw std::invalid_argument("state flag (occluded, lost) of opening " +
+                                    std::to_string(m.id) + " is " + std::to_string(v));
+  }
+  return worst;
+}
+
 /// Summary of a checked run.
 struct CheckSummary {
   int frames = 0;             ///< frames checked
@@ -59,6 +102,7 @@ struct CheckSummary {
   double s_error_mean = 0;    ///< mean |S - S_true|
   double reference_mean = 0;  ///< the reference's boundary_error_mm_mean (NaN: none)
   double max_frame_diff = 0;  ///< largest |error - reference error| of one opening-frame, mm
+  double state_diff = 0;      ///< largest CheckedFrame::state_diff
 };
 
 /// @brief Summarises `frames`; with `reference` (an `abcm track --out metrics.json` of the same
@@ -71,12 +115,14 @@ inline CheckSummary summarise_check(const std::vector<CheckedFrame>& frames,
   s.frames = int(frames.size());
   s.reference_mean = std::nan("");
   int samples = 0;
-  for (const auto& f : frames)
+  for (const auto& f : frames) {
+    s.state_diff = std::max(s.state_diff, f.state_diff);
     for (std::size_t k = 0; k < f.error_mm.size(); ++k) {
       s.error_mean += f.error_mm[k];
       s.s_error_mean += std::abs(f.s[k] - f.s_true[k]);
       ++samples;
     }
+  }
   if (samples) {
     s.error_mean /= samples;
     s.s_error_mean /= samples;
