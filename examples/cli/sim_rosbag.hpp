@@ -30,6 +30,7 @@ namespace abcm::cli {
 struct BagNames {
   std::string points = "/camera/depth_registered/points";  ///< organized PointCloud2
   std::string camera_info = "/camera/rgb/camera_info";     ///< CameraInfo of the cloud
+  std::string depth = "/camera/depth_registered/image";    ///< 32FC1 depth, metres, NaN = none
   std::string mask = "/camera/hand_mask";                  ///< mono8, 255 = hand or arm
   std::string truth = "/abcm/truth/openings";              ///< true loops, MarkerArray
   std::string truth_state = "/abcm/truth/state";           ///< true S and writhe (state cloud)
@@ -66,8 +67,9 @@ inline geometry_msgs::TransformStamped bag_transform(const Eigen::Matrix3d& R,
 
 /// @brief Writes the frames of a simulated scenario to a bag, one stamp per frame: the
 /// organized cloud (FLOAT32 x, y, z and a packed rgb, as openni / realsense drivers publish
-/// it), its CameraInfo, the hand mask, the true loops and their S, the camera pose once on
-/// /tf_static and the hand's pose on /tf while it holds the garment.
+/// it), the registered depth image (32FC1), their CameraInfo, the hand mask, the true loops and
+/// their S, the camera pose once on /tf_static and the hand's pose on /tf while it holds the
+/// garment.
 class SimBagWriter {
  public:
   /// @brief Opens `path` for writing (replaces it) for the scenario `sim` (camera 0).
@@ -97,6 +99,8 @@ class SimBagWriter {
     bag_.write(names_.camera_info, stamp, info_);
     set_cloud(frame, stamp);
     bag_.write(names_.points, stamp, cloud_);
+    set_depth(frame, stamp);
+    bag_.write(names_.depth, stamp, depth_);
     set_mask(frame, stamp);
     bag_.write(names_.mask, stamp, mask_);
     set_truth(frame.truth, stamp);
@@ -157,6 +161,20 @@ class SimBagWriter {
     }
   }
 
+  // the registered depth the cloud is computed from (REP 118: 32FC1 metres, NaN = no depth)
+  void set_depth(const sim::Frame<double>& frame, const ros::Time& stamp) {
+    const sim::DepthImage& d = frame.depth;
+    depth_.header.stamp = stamp;
+    depth_.header.frame_id = names_.camera_frame;
+    depth_.width = std::uint32_t(d.cols());
+    depth_.height = std::uint32_t(d.rows());
+    depth_.encoding = "32FC1";
+    depth_.is_bigendian = false;
+    depth_.step = depth_.width * 4;
+    depth_.data.resize(std::size_t(depth_.step) * depth_.height);
+    std::memcpy(depth_.data.data(), d.data(), depth_.data.size());  // row-major floats
+  }
+
   void set_mask(const sim::Frame<double>& frame, const ros::Time& stamp) {
     const io::Image8 m = hand_mask(frame.label);
     mask_.header.stamp = stamp;
@@ -207,7 +225,7 @@ class SimBagWriter {
   bool static_written_ = false;
   sensor_msgs::CameraInfo info_;
   sensor_msgs::PointCloud2 cloud_;
-  sensor_msgs::Image mask_;
+  sensor_msgs::Image depth_, mask_;
   visualization_msgs::MarkerArray truth_;
   sensor_msgs::PointCloud2 truth_state_;
 };

@@ -3,9 +3,9 @@
 /// @brief abcm_bag_check: plays a bag of `abcm sim --rosbag` to a running abcm_tracker_node
 /// and checks what it publishes against the bag's ground truth (docs/ros.md "Loopback test").
 ///
-/// Lockstep (default): each frame's tf, CameraInfo and mask, then its cloud; the next frame
-/// once the node's openings of this stamp arrived, so the node tracks every frame as `abcm
-/// track` does, and frames / wall time is the node's rate (transport included). `--rate HZ`
+/// Lockstep (default): each frame's tf, CameraInfo and mask, then its depth image and cloud; the
+/// next frame once the node's openings of this stamp arrived, so the node tracks every frame as
+/// `abcm track` does, and frames / wall time is the node's rate (transport included). `--rate HZ`
 /// plays at a fixed rate instead and counts the frames the node kept up with.
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -93,7 +93,7 @@ struct BagFrame {
   ros::Time stamp;
   sensor_msgs::PointCloud2ConstPtr cloud;
   sensor_msgs::CameraInfoConstPtr info;
-  sensor_msgs::ImageConstPtr mask;
+  sensor_msgs::ImageConstPtr mask, depth;
   visualization_msgs::MarkerArrayConstPtr truth;
   tf2_msgs::TFMessageConstPtr tf, tf_static;
 };
@@ -132,6 +132,7 @@ int run(const std::vector<std::string>& args) {
   ros::Publisher points = nh.advertise<sensor_msgs::PointCloud2>(names.points, 2);
   ros::Publisher info = nh.advertise<sensor_msgs::CameraInfo>(names.camera_info, 2, true);
   ros::Publisher mask_pub = nh.advertise<sensor_msgs::Image>(names.mask, 2);
+  ros::Publisher depth_pub = nh.advertise<sensor_msgs::Image>(names.depth, 2);
   ros::Publisher tf = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
   ros::Publisher tf_static = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
   Collector<visualization_msgs::MarkerArray> collector;
@@ -143,8 +144,9 @@ int run(const std::vector<std::string>& args) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   if (!wait_until(timeout, [&] {
-        return points.getNumSubscribers() > 0 && sub.getNumPublishers() > 0 &&
-               state_sub.getNumPublishers() > 0 && (!mask || mask_pub.getNumSubscribers() > 0);
+        return (points.getNumSubscribers() > 0 || depth_pub.getNumSubscribers() > 0) &&
+               sub.getNumPublishers() > 0 && state_sub.getNumPublishers() > 0 &&
+               (!mask || mask_pub.getNumSubscribers() > 0);
       })) {
     std::fprintf(stderr, "abcm_bag_check: the node %s did not connect within %.0f s\n",
                  node.c_str(), timeout);
@@ -175,6 +177,7 @@ int run(const std::vector<std::string>& args) {
     if (index == 0)  // latched tf_static and camera info reach the node before the first cloud
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     const auto sent = Clock::now();
+    if (f.depth) depth_pub.publish(*f.depth);  // for a node with ~input depth
     points.publish(*f.cloud);
     if (index < skip) {  // not tracked: give the node time to take it off its queue
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -201,6 +204,8 @@ int run(const std::vector<std::string>& args) {
       frame.cloud = m.instantiate<sensor_msgs::PointCloud2>();
     else if (topic == names.camera_info)
       frame.info = m.instantiate<sensor_msgs::CameraInfo>();
+    else if (topic == names.depth)
+      frame.depth = m.instantiate<sensor_msgs::Image>();
     else if (topic == names.mask)
       frame.mask = m.instantiate<sensor_msgs::Image>();
     else if (topic == names.truth)

@@ -40,6 +40,9 @@ struct NodeParameters {
   std::string config = "constrained";  ///< `~config`: model configuration (garment_parameters())
   int points = 32;                     ///< `~points`: points per opening
   bool use_mask = false;               ///< `~use_mask`: subscribe `mask`, synchronised by stamp
+  /// `~input`: "points" (an organized PointCloud2) or "depth" (a depth Image with the
+  /// CameraInfo: 16UC1 / mono16 millimetres, 32FC1 / 64FC1 metres)
+  std::string input = "points";
   /// `~skip_frames`: clouds not tracked at the start (the model describes the last of them);
   /// -1: the frames up to a ground-truth model's frame (abcm sim's ground_truth.json), else 0
   int skip_frames = -1;
@@ -56,20 +59,25 @@ struct NodeParameters {
 /// @throws std::invalid_argument for a missing model or values out of range.
 inline NodeParameters read_parameters(const ros::NodeHandle& pnh) {
   NodeParameters p;
-  pnh.param("model", p.model, p.model);
-  pnh.param("fixed_frame", p.fixed_frame, p.fixed_frame);
-  pnh.param("config", p.config, p.config);
-  pnh.param("points", p.points, p.points);
-  pnh.param("use_mask", p.use_mask, p.use_mask);
-  pnh.param("skip_frames", p.skip_frames, p.skip_frames);
-  pnh.param("grasp_frames", p.grasp_frames, p.grasp_frames);
-  pnh.param("grasp_wait", p.grasp_wait, p.grasp_wait);
-  pnh.param("grasp_radius", p.grasp_radius, p.grasp_radius);
-  pnh.param("grasp_carry", p.grasp_carry, p.grasp_carry);
-  pnh.param("lost_frames", p.lost_frames, p.lost_frames);
-  pnh.param("threads", p.threads, p.threads);
-  pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
+  // each parameter keeps its default when not set
+  const auto get = [&pnh](const char* name, auto& value) { pnh.param(name, value, value); };
+  get("model", p.model);
+  get("fixed_frame", p.fixed_frame);
+  get("config", p.config);
+  get("points", p.points);
+  get("use_mask", p.use_mask);
+  get("input", p.input);
+  get("skip_frames", p.skip_frames);
+  get("grasp_frames", p.grasp_frames);
+  get("grasp_wait", p.grasp_wait);
+  get("grasp_radius", p.grasp_radius);
+  get("grasp_carry", p.grasp_carry);
+  get("lost_frames", p.lost_frames);
+  get("threads", p.threads);
+  get("tf_timeout", p.tf_timeout);
   if (p.model.empty()) throw std::invalid_argument("~model (a model file) is required");
+  if (p.input != "points" && p.input != "depth")
+    throw std::invalid_argument("~input must be points or depth, not '" + p.input + "'");
   if (p.points < 3) throw std::invalid_argument("~points must be >= 3");
   if (p.skip_frames < -1) throw std::invalid_argument("~skip_frames must be >= -1");
   if (p.lost_frames < 1 || p.threads < 1)
@@ -97,7 +105,8 @@ inline bool double_fields(const sensor_msgs::PointCloud2& cloud) {
 }
 
 /// @brief The tracker node: subscribes `points` (organized PointCloud2, FLOAT32 or FLOAT64
-/// x, y, z), `camera_info` and, with `~use_mask`, `mask` (mono8, non-zero = another object);
+/// x, y, z) or, with `~input` "depth", `depth` (a depth Image), `camera_info` and, with
+/// `~use_mask`, `mask` (mono8, non-zero = another object);
 /// publishes `~openings` (MarkerArray) and `~state` (PointCloud2, one point per opening).
 class TrackerNode {
  public:
@@ -109,13 +118,23 @@ class TrackerNode {
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("openings", 2);
     state_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("state", 2);
     info_sub_ = nh.subscribe("camera_info", 2, &TrackerNode::on_camera_info, this);
+    const bool depth = p_.input == "depth";
     if (p_.use_mask) {
-      cloud_filter_.subscribe(nh, "points", 2);
       mask_filter_.subscribe(nh, "mask", 2);
-      sync_ = std::make_unique<Sync>(cloud_filter_, mask_filter_, 10);
-      sync_->registerCallback(&TrackerNode::on_cloud_mask, this);
+      if (depth) {
+        depth_filter_.subscribe(nh, "depth", 2);
+        depth_sync_ = std::make_unique<DepthSync>(depth_filter_, mask_filter_, 10);
+        depth_sync_->registerCallback(&TrackerNode::on_frame_mask<sensor_msgs::Image>, this);
+      } else {
+        cloud_filter_.subscribe(nh, "points", 2);
+        cloud_sync_ = std::make_unique<CloudSync>(cloud_filter_, mask_filter_, 10);
+        cloud_sync_->registerCallback(&TrackerNode::on_frame_mask<sensor_msgs::PointCloud2>, this);
+      }
+    } else if (depth) {
+      frame_sub_ = nh.subscribe("depth", 2, &TrackerNode::on_frame<sensor_msgs::Image>, this);
     } else {
-      cloud_sub_ = nh.subscribe("points", 2, &TrackerNode::on_cloud, this);
+      frame_sub_ =
+          nh.subscribe("points", 2, &TrackerNode::on_frame<sensor_msgs::PointCloud2>, this);
     }
     pnh_ = pnh;
     ROS_INFO("abcm_tracker_node: model %s (%zu openings), fixed frame %s, %s, skipping %d frames",
@@ -127,20 +146,45 @@ class TrackerNode {
   long tracked() const { return tracked_; }
 
  private:
-  using Sync = message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, sensor_msgs::Image>;
+  using CloudSync = message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, sensor_msgs::Image>;
+  using DepthSync = message_filters::TimeSynchronizer<sensor_msgs::Image, sensor_msgs::Image>;
 
   void on_camera_info(const sensor_msgs::CameraInfoConstPtr& info) {
     if (!info_) info_ = *info;
   }
-  void on_cloud(const sensor_msgs::PointCloud2ConstPtr& cloud) { track(*cloud, nullptr); }
-  void on_cloud_mask(const sensor_msgs::PointCloud2ConstPtr& cloud,
+  template <class Msg>
+  void on_frame(const boost::shared_ptr<const Msg>& frame) {
+    track(*frame, nullptr);
+  }
+  template <class Msg>
+  void on_frame_mask(const boost::shared_ptr<const Msg>& frame,
                      const sensor_msgs::ImageConstPtr& mask) {
-    track(*cloud, mask.get());
+    track(*frame, mask.get());
+  }
+
+  // One tracking step with a cloud (FLOAT64 or FLOAT32 fields) or a depth image (by encoding).
+  const perception::FrameDiagnostics<double>& track_frame(const sensor_msgs::PointCloud2& cloud,
+                                                          const std::uint8_t* foreign) {
+    if (double_fields(cloud))
+      return tracker_->track(*garment_, adapters::organized_cloud<double>(cloud), foreign);
+    return tracker_->track(*garment_, adapters::organized_cloud<float>(cloud), foreign);
+  }
+  const perception::FrameDiagnostics<double>& track_frame(const sensor_msgs::Image& depth,
+                                                          const std::uint8_t* foreign) {
+    if (depth.encoding == "32FC1")
+      return tracker_->track(*garment_, adapters::depth_cloud<double, float>(depth, *info_),
+                             foreign);
+    if (depth.encoding == "64FC1")
+      return tracker_->track(*garment_, adapters::depth_cloud<double, double>(depth, *info_),
+                             foreign);
+    return tracker_->track(*garment_, adapters::depth_cloud<double, std::uint16_t>(depth, *info_),
+                           foreign);  // 16UC1, mono16; any other encoding is refused there
   }
 
   // The first cloud with a camera info: the camera's pose from tf, the model in the fixed
   // frame, the tracker (track_recording.hpp's settings for a camera of known pose).
-  bool start(const sensor_msgs::PointCloud2& cloud) {
+  template <class Msg>
+  bool start(const Msg& cloud) {
     if (!info_) {
       ROS_WARN_THROTTLE(2, "abcm_tracker_node: no camera_info yet, cloud dropped");
       return false;
@@ -203,7 +247,8 @@ class TrackerNode {
     }
   }
 
-  void track(const sensor_msgs::PointCloud2& cloud, const sensor_msgs::Image* mask) {
+  template <class Msg>
+  void track(const Msg& cloud, const sensor_msgs::Image* mask) {
     try {
       if (!tracker_ && !start(cloud)) return;
       if (received_++ < skip_) return;
@@ -216,15 +261,12 @@ class TrackerNode {
         foreign = mask->data.data();
       }
       follow_grasps(cloud.header.stamp);
-      const auto& d =
-          double_fields(cloud)
-              ? tracker_->track(*garment_, adapters::organized_cloud<double>(cloud), foreign)
-              : tracker_->track(*garment_, adapters::organized_cloud<float>(cloud), foreign);
+      const auto& d = track_frame(cloud, foreign);
       publish(cloud.header.stamp, d);
       ++tracked_;
       ROS_DEBUG("abcm_tracker_node: frame %ld, %.2f ms", tracked_, d.ms_total);
     } catch (const std::exception& e) {
-      ROS_ERROR_THROTTLE(2, "abcm_tracker_node: cloud dropped: %s", e.what());
+      ROS_ERROR_THROTTLE(2, "abcm_tracker_node: frame dropped: %s", e.what());
     }
   }
 
@@ -263,10 +305,11 @@ class TrackerNode {
   ros::NodeHandle pnh_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  ros::Subscriber info_sub_, cloud_sub_;
+  ros::Subscriber info_sub_, frame_sub_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_filter_;
-  message_filters::Subscriber<sensor_msgs::Image> mask_filter_;
-  std::unique_ptr<Sync> sync_;
+  message_filters::Subscriber<sensor_msgs::Image> depth_filter_, mask_filter_;
+  std::unique_ptr<CloudSync> cloud_sync_;
+  std::unique_ptr<DepthSync> depth_sync_;
   ros::Publisher markers_pub_, state_pub_;
   std::optional<sensor_msgs::CameraInfo> info_;
   std::optional<Garment<double>> garment_;

@@ -4,8 +4,9 @@
 # file (roslaunch), plays a simulated `lift` bag (abcm sim --rosbag) in lockstep with
 # abcm_bag_check and checks the published openings against the bag's ground truth: their mean
 # boundary error must be that of `abcm track` on the same frames (within TOL mm), every frame
-# must be answered, the state messages must agree with the markers. Twice: without a grasp
-# (abcm track's default) and with the hand's tf frame as the grasp (abcm track --grasp known).
+# must be answered, the state messages must agree with the markers. Three times: from the
+# PointCloud2 without a grasp (abcm track's default), with the hand's tf frame as the grasp
+# (abcm track --grasp known), and from the depth Image + CameraInfo without a grasp.
 # Prints the node's rate (frames/s, transport included). The master, roslaunch and the node
 # are stopped on every exit. Exit 77 (CTest: skipped) when the ROS tools are not installed.
 #   tests/ros/node_loopback.sh ABCM_BINARY ABCM_BAG_CHECK PACKAGE_DIR
@@ -122,5 +123,6 @@ run_node() {
 # so the callback waits for it up to 0.1 s (frames 1-9: no hand frame yet, each waits)
 run_node unknown
 run_node known grasp_frames:="[hand]" grasp_wait:=0.1
+run_node unknown input:=depth
 t2=$(date +%s.%N)
-echo "ok   node matches abcm track on $frames frames, with and without the grasp from tf; bag and references $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s, master, nodes and checks $(awk "BEGIN { printf \"%.1f\", $t2 - $t1 }") s"
+echo "ok   node matches abcm track on $frames frames: cloud, cloud with the grasp from tf, depth image; bag and references $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s, master, nodes and checks $(awk "BEGIN { printf \"%.1f\", $t2 - $t1 }") s"

@@ -7,6 +7,8 @@
   <arg name="model" doc="model file: model.json, abcm init --out result.json or abcm sim's ground_truth.json"/>
   <arg name="points" default="/camera/depth_registered/points" doc="organized PointCloud2"/>
   <arg name="camera_info" default="/camera/rgb/camera_info" doc="CameraInfo of the cloud"/>
+  <arg name="input" default="points" doc="points (PointCloud2) or depth (depth Image + CameraInfo)"/>
+  <arg name="depth" default="/camera/depth_registered/image" doc="depth Image (input depth)"/>
   <arg name="mask" default="/camera/hand_mask" doc="mono8 mask of other objects (use_mask)"/>
   <arg name="use_mask" default="false" doc="synchronise the clouds with the mask"/>
   <arg name="fixed_frame" default="table" doc="the table's frame: z = 0 its top, z up"/>
@@ -25,9 +27,11 @@
         required="$(arg required)">
     <remap from="points" to="$(arg points)"/>
     <remap from="camera_info" to="$(arg camera_info)"/>
+    <remap from="depth" to="$(arg depth)"/>
     <remap from="mask" to="$(arg mask)"/>
     <param name="model" value="$(arg model)"/>
     <param name="use_mask" value="$(arg use_mask)"/>
+    <param name="input" value="$(arg input)"/>
     <param name="fixed_frame" value="$(arg fixed_frame)"/>
     <param name="config" value="$(arg config)"/>
     <param name="points" value="$(arg points_per_opening)"/>
