@@ -24,7 +24,7 @@ namespace {
 
 const std::string kSimUsage =
     std::string(
-        "usage: abcm sim --garment CATEGORY --scenario NAME (--out DIR | --rosbag FILE) "
+        "usage: abcm sim --garment CATEGORY --scenario NAME --out DIR and/or --rosbag FILE "
         "[options]\n") +
     abcm::cli::world_options_usage() +
     "  --out DIR     output folder (created)\n"
@@ -74,10 +74,7 @@ int run_sim(const std::vector<std::string>& args) {
     std::unique_ptr<abcm::cli::SimBagWriter> bag;
     if (!rosbag.empty()) bag = std::make_unique<abcm::cli::SimBagWriter>(rosbag, sim);
 #endif
-    abcm::sim::Frame<double> frame;
-    for (int f = 0; f < frames; ++f) {
-      if (f > 0) sim.advance();
-      sim.render(frame);
+    abcm::cli::simulate_frames(sim, frames, [&](const abcm::sim::Frame<double>& frame) {
       const std::string dir = folder ? folder->write(frame) : std::string();
 #if ABCM_CLI_ROSBAG
       if (bag) bag->write(frame);
@@ -90,7 +87,7 @@ int run_sim(const std::vector<std::string>& args) {
         std::printf("  S(%s)=%.3f", o.name.c_str(), double(o.opening_size));
       std::printf("  -> %s\n", folder ? dir.c_str() : rosbag.c_str());
       std::fflush(stdout);
-    }
+    });
     if (folder) {
       folder->finish();
       std::printf("wrote %d frames, camera.json and ground_truth.json to %s\n", frames,

@@ -83,6 +83,18 @@ class RecordingWriter {
   io::Json frames_ = io::Json::array();
 };
 
+/// @brief Renders frame 0 of `sim` and `frames` - 1 steps after it, calling `on_frame` with
+/// each (the frame is reused: copy what must outlive the call).
+inline void simulate_frames(sim::Scenario<double>& sim, int frames,
+                            const std::function<void(const sim::Frame<double>&)>& on_frame) {
+  sim::Frame<double> frame;
+  for (int f = 0; f < frames; ++f) {
+    if (f > 0) sim.advance();
+    sim.render(frame);
+    on_frame(frame);
+  }
+}
+
 /// @brief Simulates `frames` frames (frame 0 and frames - 1 steps) of the world of `opt`
 /// (scenario_options(): the world `abcm track` simulates with the same options) and writes
 /// them with a RecordingWriter into `out`.
@@ -91,13 +103,10 @@ inline void write_sim_recording(const TrackOptions& opt, int frames, const std::
                                 const RecordingCallback& on_frame = {}) {
   sim::Scenario<double> sim(opt.category, opt.scenario, opt.seed, scenario_options(opt));
   RecordingWriter writer(opt, sim, out, encoding);
-  sim::Frame<double> frame;
-  for (int f = 0; f < frames; ++f) {
-    if (f > 0) sim.advance();
-    sim.render(frame);
+  simulate_frames(sim, frames, [&](const sim::Frame<double>& frame) {
     const std::string dir = writer.write(frame);
     if (on_frame) on_frame(frame, dir);
-  }
+  });
   writer.finish();
 }
 
