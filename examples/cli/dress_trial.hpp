@@ -39,17 +39,22 @@ struct DressTrialOptions {
   double bend_compliance = 2e-4;  ///< cloth stiffness (ClothSettings::bend_compliance)
   double rod_radius = 0.025;      ///< m
   double rod_speed = 0.30;        ///< m/s along the path
-  /// The lift: a line from the grasp point up to `lift_height` above it and `lift_pull`
-  /// along the fingers' closing axis (positive: into the garment; negative: out, towards the
-  /// rod), run at `lift_speed` and stopped as soon as the monitor reports the entry open.
-  double lift_height = 0.25;
-  double lift_pull = -0.12;   ///< m (see lift_height)
-  double lift_speed = 0.10;   ///< m/s of the gripper
-  double grasp_depth = 0.02;  ///< m: the grasp region starts this far behind the entry centre
-  double exit_length = 0.08;  ///< m the rod tip goes on past the target opening
-  double drag_bound = 0.03;   ///< m: the ground truth's bound on garment displacement
-  double max_time = 25.0;     ///< s of simulated time
-  int max_grasps = 3;         ///< grasps before the task aborts
+  /// The lift, scaled by the perceived entry opening's arc length L when the grasp is planned:
+  /// straight up to `lift_height` x L above the grasp point, the wrist rolling the grasped rim
+  /// up and back over the garment by `lift_roll` (rad, about the axis across the opening) over
+  /// the first `roll_height` x L, run at `lift_speed` and stopped as soon as the monitor
+  /// reports the entry open. The rolled rim faces the rod: the waist opens wider than with the
+  /// fingers kept level (docs/robot.md).
+  double lift_height = 0.45;
+  double roll_height = 0.25;      ///< of L (see lift_height)
+  double lift_roll = 2.0;         ///< rad (see lift_height)
+  double lift_speed = 0.10;       ///< m/s of the gripper
+  double grasp_depth = 0.0;       ///< m: the grasp region starts this far behind the entry centre
+  double approach_length = 0.08;  ///< m the rod tip starts in front of the entry opening
+  double exit_length = 0.08;      ///< m the rod tip goes on past the target opening
+  double drag_bound = 0.03;       ///< m: the ground truth's bound on garment displacement
+  double max_time = 25.0;         ///< s of simulated time
+  int max_grasps = 3;             ///< grasps before the task aborts
   /// s the robot waits after letting go before it plans the next grasp (the cloth falls back
   /// onto the table; planned at once, the grasp went for cloth still in the air)
   double settle_time = 1.0;
@@ -145,6 +150,78 @@ inline ArmMotion plan_line(const robot::SerialChain<double>& arm, const Iso& fro
   return m;
 }
 
+/// @brief The lift (world frame): from the grasp pose `from` straight up by `height`, the
+/// gripper turning about its y axis (across the opening: approach x closing axis) by `roll`
+/// over the first `roll_height` of it, so that the grasped rim is rolled up and back over the
+/// garment (its front faces away from the garment, towards the rod); then on up with that
+/// orientation. IK every 1 cm from `q0`.
+inline ArmMotion plan_lift(const robot::SerialChain<double>& arm, const Iso& from,
+                           const VecX<double>& q0, double height, double roll_height, double roll) {
+  roll_height = std::min(std::max(roll_height, 0.0), height);
+  Iso rolled = from;
+  rolled.translation() += Vec3<double>(0, 0, roll_height);
+  // a negative angle about y = approach x closing axis lifts the side of the fingers that
+  // faces the opening (-closing axis) and lowers the side behind it
+  rolled.linear() =
+      Eigen::AngleAxisd(-roll, from.linear().col(1)).toRotationMatrix() * from.linear();
+  ArmMotion m = plan_line(arm, from, rolled, q0, robot::IkMode::Pose);
+  if (height > roll_height + 1e-6) {
+    Iso top = rolled;
+    top.translation() += Vec3<double>(0, 0, height - roll_height);
+    const ArmMotion rest = plan_line(arm, rolled, top, m.q.back(), robot::IkMode::Pose);
+    // same spacing (1 cm) in both pieces: the motion runs at one Cartesian speed
+    m.q.insert(m.q.end(), rest.q.begin() + 1, rest.q.end());
+    m.reached = m.reached && rest.reached;
+  }
+  return m;
+}
+
+/// @brief The rod tip's path (table frame): `approach` in front of the entry opening, along
+/// the dressing `path` every 1 cm and `exit` on past its end, the rod's axis at least
+/// `rod_radius` + 1 mm above the table (its lower side just above it: the tapered tip slides
+/// between the layers of a garment lying flat).
+inline std::vector<robot::RodWaypoint<double>> rod_path(const DressingPath<double>& path,
+                                                        double approach, double exit,
+                                                        double rod_radius) {
+  auto wp = robot::rod_waypoints(path, 0.01, approach);
+  const Vec3<double> a = wp.back().axis;
+  const Vec3<double> end = wp.back().tip;
+  for (int k = 1; k <= int(std::ceil(exit / 0.01)); ++k)
+    wp.push_back({Vec3<double>(end + 0.01 * k * a), a});
+  for (auto& w : wp)
+    w.tip.z() = std::max(w.tip.z(), rod_radius + 0.001);
+  return wp;
+}
+
+/// @brief Where the robot stands (the table's pose in the robot's world): the dressing
+/// `path` laid out in front of the rod arm (robot::table_pose_for_path), the entry opening
+/// 0.65 m in front of the arms' bases and, when the rod arm cannot reach the whole rod path
+/// from there (an adult's pant leg is longer than the arm's reach along it), moved towards
+/// the robot in 5 cm steps (down to 0.15 m in front of the bases) until it can: the first
+/// placement from which every waypoint is reached, else the one with the smallest worst
+/// tip error.
+inline Iso robot_placement(const robot::SerialChain<double>& rod_arm,
+                           const DressingPath<double>& path, double approach, double exit) {
+  const auto tips = rod_path(path, approach, exit, 0.0);
+  Iso best = robot::table_pose_for_path(path);
+  double best_error = std::numeric_limits<double>::infinity();
+  VecX<double> q0(7);
+  q0 << 0, 0.6, 0, 1.2, 0, 0.8, 0;
+  for (int k = 0; k <= 10; ++k) {
+    const Iso T = robot::table_pose_for_path(path, Vec3<double>(0.10 - 0.05 * k, 0.0, 0.25));
+    std::vector<robot::RodWaypoint<double>> wp;
+    for (const auto& w : tips)
+      wp.push_back({Vec3<double>(T * w.tip), T.linear() * w.axis});
+    const auto plan = robot::plan_rod_motion(rod_arm, wp, q0);
+    if (plan.complete()) return T;
+    if (plan.max_position_error < best_error) {
+      best_error = plan.max_position_error;
+      best = T;
+    }
+  }
+  return best;
+}
+
 /// Joint origins of `arm` at `q`, base to tool centre point (world).
 inline Points3<double> joint_origins(const robot::SerialChain<double>& arm, const VecX<double>& q) {
   Points3<double> p(3, arm.dof() + 2);
@@ -208,7 +285,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   Iso gripper_tool = Iso::Identity();
   gripper_tool.translation() = Vec3<double>(0, 0, 0.10);
   arms.left.set_tool(gripper_tool);
-  const Iso world_table = robot::table_pose_for_path(dressing_path(garment, target));
+  const Iso world_table = detail::robot_placement(arms.right, dressing_path(garment, target),
+                                                  opt.approach_length, opt.exit_length);
   const Iso table_world = world_table.inverse();
   res.world_from_table = world_table.matrix();
   auto to_table = [&](const Iso& T) { return Iso(table_world * T); };
@@ -251,7 +329,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   bool rod_out = false;  // retracting the rod
   bool inserted = false, insert_pictured = false, want_insert = false;
   Iso grasp_w = Iso::Identity();
-  Vec3<double> lift_w = Vec3<double>::Zero();
+  double lift_scale = 0;  // the perceived entry opening's arc length when the grasp was planned
   enum class GripStep { Plan, Approach, Descend, Lift } grip = GripStep::Plan;
 
   auto snapshot = [&](const std::string& label) {
@@ -381,9 +459,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
           Iso pre = grasp_w;
           pre.translation() += Vec3<double>(0, 0, 0.08);
           left_motion = detail::plan_line(arms.left, g_now, pre, q_left, robot::IkMode::Pose, 0.02);
-          const Vec3<double> pull = world_table.linear() * grasp->closing_axis;
-          lift_w =
-              grasp_w.translation() + opt.lift_pull * pull + Vec3<double>(0, 0, opt.lift_height);
+          lift_scale = arc_length(garment.opening_points(entry));
           grip = GripStep::Approach;
         }
       } else {
@@ -398,10 +474,13 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
             holding = true;
             ++res.grasps;
             snapshot("grasp");
-            Iso up = grasp_w;
-            up.translation() = lift_w;
-            left_motion = detail::plan_line(arms.left, arms.left.forward(q_left), up, q_left,
-                                            robot::IkMode::Pose);
+            left_motion = detail::plan_lift(arms.left, arms.left.forward(q_left), q_left,
+                                            opt.lift_height * lift_scale,
+                                            opt.roll_height * lift_scale, opt.lift_roll);
+            if (opt.verbose)
+              std::printf("lift plan: %.3f m up (L %.3f m), roll %.2f rad, %s\n",
+                          opt.lift_height * lift_scale, lift_scale, opt.lift_roll,
+                          left_motion.reached ? "all reached" : "NOT all reached");
             grip = GripStep::Lift;
             lifting = true;
           } else {
@@ -446,15 +525,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       res.insert_model_s = s;
       snapshot("lift");
       const auto path = dressing_path(garment, target);
-      rod_path = robot::rod_waypoints(path, 0.01, 0.08);
-      const Vec3<double> a = rod_path.back().axis;
-      const Vec3<double> end = rod_path.back().tip;
-      for (int k = 1; k <= int(std::ceil(opt.exit_length / 0.01)); ++k)
-        rod_path.push_back({Vec3<double>(end + 0.01 * k * a), a});
-      // the rod's lower side stays 1 mm above the table (its tapered tip slides between the
-      // layers of a garment lying flat)
-      for (auto& w : rod_path)
-        w.tip.z() = std::max(w.tip.z(), opt.rod_radius + 0.001);
+      rod_path = detail::rod_path(path, opt.approach_length, opt.exit_length, opt.rod_radius);
       std::vector<robot::RodWaypoint<double>> wp;
       // from where the rod is to the approach point, then along the path
       const Vec3<double> now = arms.right.forward(q_right).translation();
@@ -472,6 +543,10 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         rod_motion.q.push_back(q);
       rod_motion.step = 0.01;
       rod_motion.reached = plan.complete();
+      if (opt.verbose)
+        std::printf("rod plan: %zu waypoints, %s, worst tip error %.3f m, axis error %.3f rad\n",
+                    wp.size(), plan.complete() ? "all reached" : "NOT all reached",
+                    plan.max_position_error, plan.max_axis_error);
       inserted = true;
       insert_pictured = false;
       world.begin_insertion();
