@@ -195,6 +195,9 @@ abcm::io::Json trial_json(const abcm::cli::DressTrialOptions& t,
   // NaN (no insertion) is written as null
   j.set("insert_true_s", r.insert_true_s == r.insert_true_s ? Json(r.insert_true_s) : Json());
   j.set("insert_model_s", r.insert_model_s == r.insert_model_s ? Json(r.insert_model_s) : Json());
+  j.set("insertions", r.insertions);
+  j.set("insert_true_s_min",
+        r.insert_true_s_min == r.insert_true_s_min ? Json(r.insert_true_s_min) : Json());
   j.set("contacts", double(r.contacts));
   j.set("drag_m", r.drag);
   j.set("entry_linking", double(r.entry_linking));
@@ -228,7 +231,7 @@ int run_dress(const std::vector<std::string>& args) {
   abcm::io::Json list = abcm::io::Json::array();
   int successes = 0;
   std::printf("%-5s %-6s %-6s %-8s %-5s %-9s %-7s %-8s %-7s %s\n", "trial", "seed", "size",
-              "success", "slips", "detected", "delay", "insert_S", "drag_cm", "failure");
+              "success", "slips", "detected", "delay", "min_insS", "drag_cm", "failure");
   for (int i = 0; i < opt.trials; ++i) {
     const auto t = trial_options(opt, i);
     const auto t0 = std::chrono::steady_clock::now();
@@ -241,8 +244,8 @@ int run_dress(const std::vector<std::string>& args) {
       delay = std::max(delay, d);
     std::printf("%-5d %-6llu %-6s %-8s %-5d %-9d %-7.2f %-8.2f %-7.2f %s (%.1f s)\n", i + 1,
                 static_cast<unsigned long long>(t.seed), t.size.c_str(), r.success ? "yes" : "no",
-                r.slips, r.slips_detected, delay, r.insert_true_s, 100 * r.drag, r.failure.c_str(),
-                wall);
+                r.slips, r.slips_detected, delay, r.insert_true_s_min, 100 * r.drag,
+                r.failure.c_str(), wall);
     std::fflush(stdout);
     list.push_back(trial_json(t, r));
     if (i == 0) {

@@ -47,7 +47,7 @@ struct DressTrialOptions {
   /// fingers kept level (docs/robot.md).
   double lift_height = 0.45;
   double roll_height = 0.25;      ///< of L (see lift_height)
-  double lift_roll = 2.0;         ///< rad (see lift_height)
+  double lift_roll = 1.6;         ///< rad (see lift_height)
   double lift_speed = 0.10;       ///< m/s of the gripper
   double grasp_depth = 0.0;       ///< m: the grasp region starts this far behind the entry centre
   double approach_length = 0.08;  ///< m the rod tip starts in front of the entry opening
@@ -89,8 +89,11 @@ struct DressTrialResult {
   std::vector<double> slip_detection_delay_s;  ///< per detected slip
   double insert_true_s = std::numeric_limits<double>::quiet_NaN();   ///< true S at insertion
   double insert_model_s = std::numeric_limits<double>::quiet_NaN();  ///< perceived S then
-  long contacts = 0;  ///< rod-cloth contacts (particle-steps) while inserting
-  double drag = 0;    ///< garment displacement by the rod, m (0 without an insertion)
+  /// the lowest true S at the start of any insertion (a slip makes a second one; NaN: none)
+  double insert_true_s_min = std::numeric_limits<double>::quiet_NaN();
+  int insertions = 0;  ///< insertions started
+  long contacts = 0;   ///< rod-cloth contacts (particle-steps) while inserting
+  double drag = 0;     ///< garment displacement by the rod, m (0 without an insertion)
   long entry_linking = 0, target_linking = 0;  ///< of the tip path with the true loops
   double sim_time = 0;                         ///< s simulated
   std::vector<double> time, s_model, s_true;   ///< S of b_0 per frame (Fig. 8)
@@ -195,11 +198,11 @@ inline std::vector<robot::RodWaypoint<double>> rod_path(const DressingPath<doubl
 
 /// @brief Where the robot stands (the table's pose in the robot's world): the dressing
 /// `path` laid out in front of the rod arm (robot::table_pose_for_path), the entry opening
-/// 0.65 m in front of the arms' bases and, when the rod arm cannot reach the whole rod path
+/// 0.65 m in front of the arms' bases and, when the rod arm cannot follow the whole rod path
 /// from there (an adult's pant leg is longer than the arm's reach along it), moved towards
 /// the robot in 5 cm steps (down to 0.15 m in front of the bases) until it can: the first
-/// placement from which every waypoint is reached, else the one with the smallest worst
-/// tip error.
+/// placement from which the IK follows every waypoint within 2 mm and 0.02 rad, else the one
+/// with the smallest worst tip error.
 inline Iso robot_placement(const robot::SerialChain<double>& rod_arm,
                            const DressingPath<double>& path, double approach, double exit) {
   const auto tips = rod_path(path, approach, exit, 0.0);
@@ -213,7 +216,7 @@ inline Iso robot_placement(const robot::SerialChain<double>& rod_arm,
     for (const auto& w : tips)
       wp.push_back({Vec3<double>(T * w.tip), T.linear() * w.axis});
     const auto plan = robot::plan_rod_motion(rod_arm, wp, q0);
-    if (plan.complete()) return T;
+    if (plan.max_position_error < 0.002 && plan.max_axis_error < 0.02) return T;
     if (plan.max_position_error < best_error) {
       best_error = plan.max_position_error;
       best = T;
@@ -523,6 +526,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       want_insert = false;
       res.insert_true_s = s_true;
       res.insert_model_s = s;
+      res.insert_true_s_min =
+          res.insertions++ == 0 ? s_true : std::min(res.insert_true_s_min, s_true);
       snapshot("lift");
       const auto path = dressing_path(garment, target);
       rod_path = detail::rod_path(path, opt.approach_length, opt.exit_length, opt.rod_radius);

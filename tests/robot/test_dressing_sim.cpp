@@ -166,6 +166,8 @@ TEST_CASE(
   CHECK(r.grasps == 2);
   CHECK(r.empty_grasps == 0);
   CHECK(r.insert_true_s >= 0.45);
+  CHECK(r.insertions == 2);  // the slip came while the rod was going in
+  CHECK(r.insert_true_s_min >= 0.45);
   CHECK(std::abs(r.entry_linking) == 1);
   CHECK(std::abs(r.target_linking) == 1);
   CHECK(r.drag <= t.drag_bound);
@@ -184,4 +186,71 @@ TEST_CASE("a dressing trial without a slip grasps once and reports no slip", "[r
   CHECK(r.slips == 0);
   CHECK(r.slips_detected == 0);
   CHECK(r.grasps == 1);
+}
+
+TEST_CASE("the robot stands where the rod arm follows the whole path through adult pants",
+          "[robot]") {
+  using Iso = abcm::cli::detail::Iso;
+  abcm::sim::ScenarioOptions<double> so;
+  so.size = "adult";
+  so.show_hand = false;
+  so.make_cloud = false;
+  const abcm::sim::DressingWorld<double> world("pants", 11, so);
+  const auto garment = abcm::cli::garment_from_truth(
+      world.ground_truth(), abcm::cli::garment_parameters("constrained"), 32);
+  const auto path = abcm::dressing_path(garment, garment.find_opening("left_leg"));
+  const auto arms = abcm::robot::DualArm<double>::side_by_side();
+  const auto tips = abcm::cli::detail::rod_path(path, 0.08, 0.08, 0.025);
+  REQUIRE(tips.size() > 100);  // an adult's pant leg: more than a metre of rod path
+  Eigen::VectorXd q0(7);
+  q0 << 0, 0.6, 0, 1.2, 0, 0.8, 0;
+  auto worst_error = [&](const Iso& T) {
+    std::vector<abcm::robot::RodWaypoint<double>> wp;
+    for (const auto& w : tips)
+      wp.push_back({T * w.tip, T.linear() * w.axis});
+    return abcm::robot::plan_rod_motion(arms.right, wp, q0).max_position_error;
+  };
+  // from the default placement (the waist 0.65 m in front of the bases) the leg's end is out
+  // of reach; the chosen placement brings the waist closer and the arm follows every waypoint
+  const Iso fixed = abcm::robot::table_pose_for_path(path);
+  CHECK(worst_error(fixed) > 0.1);
+  const Iso placed = abcm::cli::detail::robot_placement(arms.right, path, 0.08, 0.08);
+  CHECK(worst_error(placed) < 0.002);
+  const Eigen::Vector3d entry = placed * Eigen::Vector3d(path.points.col(0));
+  CHECK(entry.x() < 0.10);
+  CHECK(entry.x() >= -0.40);
+  CHECK(std::abs(entry.z() - 0.25 - path.points(2, 0)) < 1e-9);  // the table stays level
+}
+
+TEST_CASE("the lift rolls the grasped rim up and back over the garment", "[robot]") {
+  using Iso = abcm::cli::detail::Iso;
+  const auto arms = abcm::robot::DualArm<double>::side_by_side();
+  // the gripper pointing down 0.45 m in front of the left arm's base, fingers closing along +x
+  Iso grasp = Iso::Identity();
+  grasp.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  grasp.translation() = Eigen::Vector3d(-0.1, 0.1, 0.26);
+  abcm::robot::IkTarget<double> t;
+  t.position = grasp.translation();
+  t.rotation = grasp.linear();
+  Eigen::VectorXd q0(7);
+  q0 << 0.4, 0.6, 0, 1.4, 0, 1.1, 0;
+  const auto start = abcm::robot::solve_ik(arms.left, t, q0);
+  REQUIRE(start.converged);
+  const double height = 0.3, roll_height = 0.155, roll = 1.6;
+  const auto m = abcm::cli::detail::plan_lift(arms.left, arms.left.forward(start.q), start.q,
+                                              height, roll_height, roll);
+  CHECK(m.reached);
+  // waypoints at most 1 cm apart (one Cartesian speed): 16 while rolling, 15 above
+  REQUIRE(m.q.size() == 32);
+  const Iso mid = arms.left.forward(m.q[16]), end = arms.left.forward(m.q.back());
+  CHECK((mid.translation() - grasp.translation() - Eigen::Vector3d(0, 0, roll_height)).norm() <
+        2e-3);
+  CHECK((end.translation() - grasp.translation() - Eigen::Vector3d(0, 0, height)).norm() < 2e-3);
+  // rolled by `roll` about the axis across the fingers: the side of the fingers towards the
+  // opening (-closing axis, -x) now points up and the fingertips out of the garment (-x)
+  CHECK(std::acos(std::min(1.0, end.linear().col(2).dot(grasp.linear().col(2)))) ==
+        Approx(roll).margin(0.01));
+  CHECK(-end.linear().col(0).z() == Approx(std::sin(roll)).margin(0.01));
+  CHECK(end.linear().col(2).x() == Approx(-std::sin(roll)).margin(0.01));
+  CHECK((mid.linear() - end.linear()).norm() < 0.01);  // no more roll after roll_height
 }
