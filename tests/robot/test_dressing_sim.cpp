@@ -254,3 +254,34 @@ TEST_CASE("the lift rolls the grasped rim up and back over the garment", "[robot
   CHECK(end.linear().col(2).x() == Approx(-std::sin(roll)).margin(0.01));
   CHECK((mid.linear() - end.linear()).norm() < 0.01);  // no more roll after roll_height
 }
+
+// The other garments and the adult size (oracle perception, a slip each): the lift scaled by
+// the opening, the rolled rim and the placement for a long leg make each of them succeed.
+TEST_CASE("adult pants, a leg warmer and adult shorts: slip detected, rod through both openings",
+          "[robot]") {
+  struct Case {
+    const char* category;
+    const char* size;
+    std::uint64_t seed;
+  };
+  const Case cases[] = {
+      {"pants", "adult", 11}, {"leg_warmer", "child", 12}, {"shorts", "adult", 13}};
+  for (const auto& c : cases) {
+    abcm::cli::DressTrialOptions t;
+    t.category = c.category;
+    t.size = c.size;
+    t.seed = c.seed;
+    t.slip = true;
+    t.oracle = true;
+    t.max_time = 15;
+    const auto r = abcm::cli::run_dress_trial(t);
+    INFO(c.category << " " << c.size << " seed " << c.seed << ", failure: " << r.failure);
+    CHECK(r.success);
+    CHECK(r.slips == 1);
+    CHECK(r.slips_detected == 1);
+    REQUIRE(r.slip_detection_delay_s.size() == 1);
+    CHECK(r.slip_detection_delay_s[0] <= 0.5);
+    CHECK(r.insert_true_s_min >= 0.45);
+    CHECK(r.drag <= t.drag_bound);
+  }
+}
