@@ -14,6 +14,7 @@
 #endif
 #include <abcm/io/svg.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -36,6 +37,7 @@ struct DressOptions {
   std::string out_dir = ".";
   double rod_radius = 0.025;
   double max_time = 25.0;
+  double lift_roll = abcm::cli::DressTrialOptions{}.lift_roll;
   bool verbose = false;
   bool render_robot = false;
 };
@@ -43,14 +45,15 @@ struct DressOptions {
 const char* kDressUsage =
     "usage: abcm dress [--seed S] [--trials N] [--garment pants|shorts|leg_warmer]\n"
     "                  [--size child|adult] [--perception tracked|oracle] [--slip|--no-slip]\n"
-    "                  [--rod-radius M] [--max-time T] [--render-robot] [--verbose]\n"
-    "                  [--out DIR]\n"
+    "                  [--rod-radius M] [--max-time T] [--lift-roll RAD] [--render-robot]\n"
+    "                  [--verbose] [--out DIR]\n"
     "  Closed-loop dressing in the simulation: the robot grasps, lifts, watches S and slides\n"
     "  a rod through the garment; the ground truth judges each trial. Trial i uses seed S+i;\n"
     "  with N > 1 the size (unless --size), cloth stiffness and slip time are random and\n"
     "  every other trial slips (unless --slip/--no-slip). Writes DIR/trials.json, and for the\n"
     "  first trial DIR/dress.svg (S over time with the phases, Fig. 8) and\n"
-    "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n";
+    "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n"
+    "  --lift-roll: how far the wrist rolls the grasped rim over during the lift (0: level).\n";
 
 abcm::cli::DressTrialOptions trial_options(const DressOptions& opt, int i) {
   abcm::cli::DressTrialOptions t;
@@ -59,6 +62,7 @@ abcm::cli::DressTrialOptions trial_options(const DressOptions& opt, int i) {
   t.oracle = opt.perception == "oracle";
   t.rod_radius = opt.rod_radius;
   t.max_time = opt.max_time;
+  t.lift_roll = opt.lift_roll;
   t.verbose = opt.verbose;
   t.render_robot = opt.render_robot;
   std::mt19937_64 rng(abcm::sim::detail::mix64(t.seed * 31 + 5));
@@ -216,6 +220,7 @@ int run_dress(const std::vector<std::string>& args) {
       .value("--perception", opt.perception)
       .value("--rod-radius", opt.rod_radius)
       .value("--max-time", opt.max_time)
+      .value("--lift-roll", opt.lift_roll)
       .value("--out", opt.out_dir);
   parser.flag("--slip", opt.slip, 1)
       .flag("--no-slip", opt.slip, 0)
@@ -227,6 +232,8 @@ int run_dress(const std::vector<std::string>& args) {
   if (!opt.size.empty()) abcm::cli::require_one_of("--size", opt.size, {"child", "adult"});
   abcm::cli::require(opt.rod_radius > 0 && opt.max_time > 0,
                      "--rod-radius and --max-time must be > 0");
+  abcm::cli::require(std::isfinite(opt.lift_roll) && std::abs(opt.lift_roll) <= 3.2,
+                     "--lift-roll must be a finite angle in [-3.2, 3.2] rad");
   std::filesystem::create_directories(opt.out_dir);
   abcm::io::Json list = abcm::io::Json::array();
   int successes = 0;
