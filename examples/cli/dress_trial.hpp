@@ -58,6 +58,10 @@ struct DressTrialOptions {
   /// s the robot waits after letting go before it plans the next grasp (the cloth falls back
   /// onto the table; planned at once, the grasp went for cloth still in the air)
   double settle_time = 1.0;
+  /// A lift the monitor failed while the gripper still holds the cloth (no slip: the entry did
+  /// not open, or closed again) is run back down before the gripper opens, so the next grasp
+  /// finds the garment lying as before instead of dropped and crumpled.
+  bool lower_before_release = true;
   /// Render the gripper and the rod into the camera images. Off by default: the tracker as
   /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
   /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
@@ -323,6 +327,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ms.open_timeout_frames = int(4.0 / dt);  // a lift that does not open the entry fails too
   robot::DressingTask<double> task(opt.max_grasps, ms);
   bool holding = false;          // what the robot believes: its gripper closed on cloth
+  bool lowering = false;         // putting the garment back down before letting go
   bool slip_pending = opt.slip;  // the first grasp that opens the entry will slip
   double slip_time = std::numeric_limits<double>::infinity();
   bool lifting = false;  // the lift runs until the entry is open
@@ -391,7 +396,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     res.s_true.push_back(s_true);
     // 4. decide
     robot::DressingObservation<double> obs;
-    obs.grasped = holding;
+    obs.grasped = holding && !lowering;
     obs.opening_size = s;
     obs.rod_at_target = inserted && !rod_out && rod_motion.done();
     const DressingPhase before = phase;
@@ -411,8 +416,11 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         res.slip_detection_delay_s.push_back(frame.time - last_slip);
         last_slip = std::numeric_limits<double>::quiet_NaN();
       }
-      world.open_gripper();
-      holding = false;
+      lowering = opt.lower_before_release && world.holding() && left_motion.progress > 0;
+      if (!lowering) {
+        world.open_gripper();
+        holding = false;
+      }
       lifting = false;
       settle_until = frame.time + opt.settle_time;
       slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
@@ -442,7 +450,17 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         rod_motion = {};
       }
     }
-    if (phase == DressingPhase::Grasp && !rod_out && frame.time >= settle_until) {
+    if (lowering) {  // back down along the lift, then let go
+      left_motion.progress =
+          std::max(0.0, left_motion.progress - opt.lift_speed * dt / left_motion.step);
+      q_left = left_motion.at();
+      if (left_motion.progress <= 0) {
+        world.open_gripper();
+        holding = lowering = false;
+        settle_until = frame.time + opt.settle_time;
+      }
+    }
+    if (phase == DressingPhase::Grasp && !rod_out && !lowering && frame.time >= settle_until) {
       const Iso g_now = arms.left.forward(q_left);
       if (grip == GripStep::Plan) {
         Points3<double> pts = (cam.rotation * frame.cloud.xyz).colwise() + cam.translation;
