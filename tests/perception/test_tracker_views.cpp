@@ -200,6 +200,9 @@ TEST_CASE("tracker: edges above a rim that rests on the table do not lift it (ta
     s.edges.table.point = on_table;
     s.edges.table.normal = Eigen::Vector3d::UnitZ();
     s.table_contact = contact;
+    // the synthetic garment's crown lies beyond the table: supported onto it, it would tilt
+    // the rim through the skeleton's alignment (see the table support test above)
+    s.table_support = false;
     ap::Tracker<double> t(s);
     for (int f = 0; f < 5; ++f)
       t.track(g, cloud);

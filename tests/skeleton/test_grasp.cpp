@@ -125,3 +125,33 @@ TEST_CASE("grasps reject bad input", "[garment][grasp]") {
   g.release(42);
   CHECK(g.store().positions().allFinite());
 }
+
+TEST_CASE("a grasp at a flat opening's rim holds one layer, not the one under it",
+          "[garment][grasp]") {
+  // a flat waist: two layers 4 mm apart (top z = 0.004, bottom z = 0), 20 cm wide
+  abcm::GarmentGeometry<double> geo;
+  geo.category = GarmentCategory::Cap;
+  const int n = 32;
+  abcm::Points3<double> loop(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double u = double(k) / double(n / 2);  // 0..2
+    loop.col(k) = k < n / 2 ? Vec3<double>(-0.1 + 0.2 * u, 0.0, 0.004)
+                            : Vec3<double>(0.1 - 0.2 * (u - 1.0), 0.0, 0.0);
+  }
+  geo.openings.push_back({"rim", loop});
+  geo.entry = 0;
+  geo.center = Vec3<double>(0.0, -0.2, 0.0);
+  abcm::Points3<double> branch(3, 1);
+  branch.col(0) = Vec3<double>(0.0, -0.1, 0.0);
+  geo.branches.push_back(branch);
+  abcm::Garment<double> g(geo);
+  // the fingers close on the top layer in the middle; the bottom layer is 4 mm under them
+  const Vec3<double> tool(0.0, 0.0, 0.006);
+  const auto held = g.grasp_near(0, tool, pose(0.0, tool));
+  REQUIRE(!held.empty());
+  for (Index i : held)
+    CHECK(g.store().positions()(2, i) > 0.002);  // only top-layer points
+  // it is one contiguous run of the chain
+  for (std::size_t j = 1; j < held.size(); ++j)
+    CHECK((held[j] - held[j - 1] + n) % n == 1);
+}

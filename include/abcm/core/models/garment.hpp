@@ -439,7 +439,9 @@ class Garment {
   }
 
   /// @brief Grasp `id` at the gripper's tool point `point` (model frame), the gripper being
-  /// at `pose`: the boundary points within `settings.radius` of `point` are held rigidly;
+  /// at `pose`: the boundary point nearest to `point` and its neighbours along its chain, as
+  /// far as they are within `settings.radius` of `point`, are held rigidly (one piece of one
+  /// rim: of a flat opening, not the layer under it);
   /// when none is that close, the nearest boundary point within `settings.reach` is tethered:
   /// held at its present offset in the gripper's frame, within `settings.tether_slack` (the
   /// fingers close on the cloth behind the rim, and the cloth between them and the rim goes
@@ -454,16 +456,32 @@ class Garment {
     const auto& x = store_.positions();
     std::vector<Index> held;
     Index nearest = -1;
+    const BoundaryComponent* chain = nullptr;
     Scalar best = std::numeric_limits<Scalar>::infinity();
     for (const auto& o : openings_)
       for (Index i = o.component.first; i < o.component.first + o.component.count; ++i) {
         const Scalar d = (x.col(i) - point).norm();
-        if (d <= settings.radius) held.push_back(i);
         if (d < best) {
           best = d;
           nearest = i;
+          chain = &o.component;
         }
       }
+    if (chain && best <= settings.radius) {
+      // the fingers pinch one piece of one rim: the run of the nearest point's chain within
+      // the radius around it (not the layer under it, which is as near in a flat opening)
+      const Index n = chain->count, k0 = nearest - chain->first;
+      const auto within = [&](Index k) {
+        return (x.col(chain->particle(k)) - point).norm() <= settings.radius;
+      };
+      Index back = 0, ahead = 0;
+      while (ahead + 1 < n && within(k0 + ahead + 1))
+        ++ahead;
+      while (back + ahead + 1 < n && within(k0 - back - 1))
+        ++back;
+      for (Index j = -back; j <= ahead; ++j)
+        held.push_back(chain->particle(k0 + j));
+    }
     const ConstraintSettings<Scalar> cs{settings.strength, Scalar(0)};
     if (!held.empty()) {
       for (Index i : held)
