@@ -30,6 +30,7 @@ namespace {
 struct DressOptions {
   std::uint64_t seed = 3;
   int trials = 1;
+  int only = 0;  // 1..trials: run just that trial of the N (same parameters as in the table)
   std::string garment = "pants";
   std::string size = "";  // "" = child for one trial, random for several
   std::string perception = "tracked";
@@ -43,7 +44,7 @@ struct DressOptions {
 };
 
 const char* kDressUsage =
-    "usage: abcm dress [--seed S] [--trials N] [--garment pants|shorts|leg_warmer]\n"
+    "usage: abcm dress [--seed S] [--trials N] [--trial K] [--garment pants|shorts|leg_warmer]\n"
     "                  [--size child|adult] [--perception tracked|oracle] [--slip|--no-slip]\n"
     "                  [--rod-radius M] [--max-time T] [--lift-roll RAD] [--render-robot]\n"
     "                  [--verbose] [--out DIR]\n"
@@ -53,6 +54,7 @@ const char* kDressUsage =
     "  every other trial slips (unless --slip/--no-slip). Writes DIR/trials.json, and for the\n"
     "  first trial DIR/dress.svg (S over time with the phases, Fig. 8) and\n"
     "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n"
+    "  --trial K: run only trial K of the N (to reproduce one row of the table).\n"
     "  --lift-roll: how far the wrist rolls the grasped rim over during the lift (0: level).\n";
 
 abcm::cli::DressTrialOptions trial_options(const DressOptions& opt, int i) {
@@ -215,6 +217,7 @@ int run_dress(const std::vector<std::string>& args) {
   abcm::cli::ArgParser parser("abcm dress", kDressUsage);
   parser.value("--seed", opt.seed)
       .value("--trials", opt.trials)
+      .value("--trial", opt.only)
       .value("--garment", opt.garment)
       .value("--size", opt.size)
       .value("--perception", opt.perception)
@@ -228,6 +231,7 @@ int run_dress(const std::vector<std::string>& args) {
       .flag("--render-robot", opt.render_robot, true);
   if (!parser.parse(args)) return 0;
   abcm::cli::require(opt.trials >= 1, "--trials must be >= 1");
+  abcm::cli::require(opt.only >= 0 && opt.only <= opt.trials, "--trial must be in 1..--trials");
   abcm::cli::require_one_of("--perception", opt.perception, {"tracked", "oracle"});
   if (!opt.size.empty()) abcm::cli::require_one_of("--size", opt.size, {"child", "adult"});
   abcm::cli::require(opt.rod_radius > 0 && opt.max_time > 0,
@@ -239,7 +243,9 @@ int run_dress(const std::vector<std::string>& args) {
   int successes = 0;
   std::printf("%-5s %-6s %-6s %-8s %-5s %-9s %-7s %-8s %-7s %s\n", "trial", "seed", "size",
               "success", "slips", "detected", "delay", "min_insS", "drag_cm", "failure");
+  int run = 0;
   for (int i = 0; i < opt.trials; ++i) {
+    if (opt.only > 0 && i + 1 != opt.only) continue;
     const auto t = trial_options(opt, i);
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = abcm::cli::run_dress_trial(t);
@@ -255,7 +261,7 @@ int run_dress(const std::vector<std::string>& args) {
                 r.failure.c_str(), wall);
     std::fflush(stdout);
     list.push_back(trial_json(t, r));
-    if (i == 0) {
+    if (run++ == 0) {
       plot_s(opt.out_dir + "/dress.svg", r);
       plot_views(opt.out_dir + "/dress_views.svg", r);
     }
@@ -266,13 +272,13 @@ int run_dress(const std::vector<std::string>& args) {
        {"garment", opt.garment},
        {"perception", opt.perception},
        {"trials", list},
-       {"summary", abcm::io::Json::object({{"successes", successes}, {"trials", opt.trials}})}});
+       {"summary", abcm::io::Json::object({{"successes", successes}, {"trials", run}})}});
   abcm::io::write_json(opt.out_dir + "/trials.json", doc);
   std::printf(
       "%d of %d trials succeeded by the ground truth; wrote %s/trials.json, dress.svg, "
       "dress_views.svg\n",
-      successes, opt.trials, opt.out_dir.c_str());
-  return successes == opt.trials ? 0 : 1;
+      successes, run, opt.out_dir.c_str());
+  return successes == run ? 0 : 1;
 }
 
 const abcm::cli::Registration reg("dress",

@@ -66,7 +66,14 @@ struct DressTrialOptions {
   /// it is now loses a lifted opening hidden under the gripper (as `abcm track` without the
   /// hand); the robot's own pixels are masked for the tracker and the grasp heuristic.
   bool render_robot = false;
-  bool verbose = false;  ///< a line per frame on stdout
+  /// Tracked perception: after a failed grasp, once the cloth has settled, the model restarts
+  /// from the one the robot perceived of the garment lying on the table before that grasp
+  /// (the cloth falls back near where it lay; the model that followed it down is unreliable:
+  /// a rim rolled over the garment by the lift stays there in the model), and is tracked for
+  /// `restore_track_time` s before the next grasp is planned.
+  bool restore_after_failure = true;
+  double restore_track_time = 0.3;  ///< s (see restore_after_failure)
+  bool verbose = false;             ///< a line per frame on stdout
 };
 
 /// What the pictures of a trial show at one moment (table frame).
@@ -287,6 +294,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
     tracker.track(garment, cloud, mask.data());
   };
+  auto at_rest = garment;             // the model of the garment lying before the last grasp
+  double restore_at = std::numeric_limits<double>::infinity();  // restore_after_failure
   const Index entry = garment.entry_index();
   Index target = garment.find_opening("left_leg");
   if (target < 0) target = garment.target_indices().front();
@@ -428,6 +437,10 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       }
       lifting = false;
       settle_until = frame.time + opt.settle_time;
+      if (opt.restore_after_failure && !opt.oracle) {
+        restore_at = settle_until + (lowering ? 1e9 : 0.0);  // lowering: once it is down
+        settle_until = restore_at + opt.restore_track_time;
+      }
       slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
       grip = GripStep::Plan;
       if (inserted) {
@@ -463,7 +476,16 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         world.open_gripper();
         holding = lowering = false;
         settle_until = frame.time + opt.settle_time;
+        if (opt.restore_after_failure && !opt.oracle) {
+          restore_at = settle_until;
+          settle_until = restore_at + opt.restore_track_time;
+        }
       }
+    }
+    if (frame.time >= restore_at && !lowering) {
+      garment = at_rest;
+      tracker.reset();
+      restore_at = std::numeric_limits<double>::infinity();
     }
     if (phase == DressingPhase::Grasp && !rod_out && !lowering && frame.time >= settle_until) {
       const Iso g_now = arms.left.forward(q_left);
@@ -479,6 +501,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
         const auto grasp = robot::find_grasp(pts, garment.opening_points(entry), inward,
                                              Vec3<double>::UnitZ().eval(), 0.0, region);
         if (grasp) {
+          at_rest = garment;
           grasp_w = Iso::Identity();
           grasp_w.linear() = world_table.linear() * grasp->rotation();
           grasp_w.translation() = world_table * grasp->position;
