@@ -73,7 +73,10 @@ struct DressTrialOptions {
   /// `restore_track_time` s before the next grasp is planned.
   bool restore_after_failure = true;
   double restore_track_time = 0.3;  ///< s (see restore_after_failure)
-  bool verbose = false;             ///< a line per frame on stdout
+  /// The camera is set up to see the garment lying and up to this height (m) above the table
+  /// (detail::camera_seeing): the lift happens in view.
+  double camera_headroom = 0.25;
+  bool verbose = false;  ///< a line per frame on stdout
 };
 
 /// What the pictures of a trial show at one moment (table frame).
@@ -236,6 +239,31 @@ inline Iso robot_placement(const robot::SerialChain<double>& rod_arm,
   return best;
 }
 
+/// @brief The sensor set up to see the work: `cam` moved back along its line of sight (from
+/// its target, the table origin, in steps of 5 %, up to twice as far) until every corner of
+/// the box around the cloth particles `cloth`, from the table to `above` m over it, projects at
+/// least 10 pixels inside the image. An adult's pants (1 m long) do not fit the view of the
+/// default overhead Kinect 0.9 m above the table, and their lifted waist leaves it.
+inline sim::Camera<double> camera_seeing(const sim::Camera<double>& cam,
+                                         const Points3<double>& cloth, double above) {
+  const Vec3<double> lo = cloth.rowwise().minCoeff(), hi = cloth.rowwise().maxCoeff();
+  const auto& K = cam.intrinsics;
+  for (int step = 0; step <= 20; ++step) {
+    sim::Camera<double> c = cam;
+    c.translation = (1.0 + 0.05 * step) * cam.translation;
+    bool seen = true;
+    for (int corner = 0; corner < 8 && seen; ++corner) {
+      const Vec3<double> p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                           corner & 4 ? std::max(hi.z(), above) : 0.0);
+      const auto uv = c.project(c.to_camera(p));
+      seen = uv.allFinite() && uv.x() >= 10 && uv.x() <= K.width - 11 && uv.y() >= 10 &&
+             uv.y() <= K.height - 11;
+    }
+    if (seen || step == 20) return c;
+  }
+  return cam;
+}
+
 /// Joint origins of `arm` at `q`, base to tool centre point (world).
 inline Points3<double> joint_origins(const robot::SerialChain<double>& arm, const VecX<double>& q) {
   Points3<double> p(3, arm.dof() + 2);
@@ -264,6 +292,10 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   sim::DressingWorldSettings<double> ws;
   ws.rod_radius = opt.rod_radius;
   ws.render_robot = opt.render_robot;
+  {  // the sensor sees the garment and its lifted entry (camera_seeing)
+    const sim::DressingWorld<double> probe(opt.category, opt.seed, so, ws);
+    so.camera = detail::camera_seeing(so.camera, probe.cloth().positions(), opt.camera_headroom);
+  }
   sim::DressingWorld<double> world(opt.category, opt.seed, so, ws);
   const auto& cam = world.scenario().camera();
   const double dt = 1.0 / so.frame_rate;
@@ -277,8 +309,13 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   auto track_settings = tracker_settings(cam);
   track_settings.grasp_trust_length = 0.05;
   track_settings.table_contact = 0.005;
+  // a slip shows as held points the camera sees through: the tracker lets go after 3 frames
+  track_settings.empty_grasp_frames = 3;
   perception::Tracker<double> tracker(track_settings);
   std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
+  // the tracker found the robot's grasp empty (the cloth slipped out): not grasped again in
+  // the model until the gripper has opened and closed again
+  bool grasp_empty = false;
   // `gripper`: the left gripper's pose (table frame) while the robot holds the cloth, else null
   auto perceive = [&](const RigidMotion<double>* gripper) {
     hand_mask(frame, mask);
@@ -287,14 +324,18 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       return;
     }
     if (!opt.tracker_knows_grasp) gripper = nullptr;
-    if (gripper && !garment.holds(0)) garment.grasp_near(0, gripper->translation, *gripper);
+    if (!gripper) grasp_empty = false;
+    if (gripper && !garment.holds(0) && !grasp_empty)
+      garment.grasp_near(0, gripper->translation, *gripper);
     if (!gripper && garment.holds(0)) garment.release(0);
     if (gripper && garment.holds(0)) garment.set_grasp_pose(0, *gripper);
     const auto cloud = perception::OrganizedCloud<double>::from_packed(
         frame.cloud.xyz, frame.cloud.width, frame.cloud.height);
-    tracker.track(garment, cloud, mask.data());
+    const auto& diag = tracker.track(garment, cloud, mask.data());
+    for (int id : diag.released_grasps)
+      grasp_empty = grasp_empty || id == 0;
   };
-  auto at_rest = garment;             // the model of the garment lying before the last grasp
+  auto at_rest = garment;  // the model of the garment lying before the last grasp
   double restore_at = std::numeric_limits<double>::infinity();  // restore_after_failure
   const Index entry = garment.entry_index();
   Index target = garment.find_opening("left_leg");
@@ -410,7 +451,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     res.s_true.push_back(s_true);
     // 4. decide
     robot::DressingObservation<double> obs;
-    obs.grasped = holding && !lowering;
+    obs.grasped = holding && !lowering && !grasp_empty;
     obs.opening_size = s;
     obs.rod_at_target = inserted && !rod_out && rod_motion.done();
     const DressingPhase before = phase;

@@ -216,3 +216,43 @@ TEST_CASE("tracker: edges above a rim that rests on the table do not lift it (ta
   CHECK(resting.row(2).minCoeff() > 1.1 - 0.002);
   CHECK(resting.row(0).mean() > 0.001);
 }
+
+TEST_CASE("tracker: a grasp whose points the camera sees through is let go (empty grasp)",
+          "[perception][tracker][grasp]") {
+  // the model's rim is held 10 cm in front of the table (1.1 m from the camera, which looks
+  // down +z); in `empty` the camera sees only the table there (the cloth slipped out), in
+  // `holding` it sees the held rim where the model has it
+  const Eigen::Vector3d held_at(0.0, 0.0, 1.0);
+  const Xyz empty_xyz = abcm_test::render({}, 1.1, 640, 480).cast<double>();
+  const Xyz holding_xyz = rim_scene(held_at);
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud empty = Cloud::from_packed(empty_xyz, 640, 480);
+  const Cloud holding = Cloud::from_packed(holding_xyz, 640, 480);
+  // frames until the grasp was let go (0: never, within 8 frames)
+  auto released_after = [&](const Cloud& cloud, int frames_needed) {
+    auto g = rim_garment(0.08, held_at);
+    const abcm::RigidMotion<double> pose{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+    REQUIRE(!g.grasp_near(7, g.opening_points(0).col(0), pose).empty());
+    ap::TrackerSettings<double> s;
+    s.empty_grasp_frames = frames_needed;
+    ap::Tracker<double> t(s);
+    for (int f = 1; f <= 8; ++f) {
+      g.set_grasp_pose(7, pose);
+      const auto& d = t.track(g, cloud);
+      if (!d.released_grasps.empty()) {
+        CHECK(d.released_grasps == std::vector<int>{7});
+        CHECK_FALSE(g.holds(7));
+        return f;
+      }
+      CHECK(g.holds(7));
+    }
+    return 0;
+  };
+  CHECK(released_after(empty, 3) == 3);
+  CHECK(released_after(empty, 1) == 1);
+  CHECK(released_after(empty, 0) == 0);    // off
+  CHECK(released_after(holding, 3) == 0);  // the cloth is where the grasp holds it
+  ap::TrackerSettings<double> bad;
+  bad.empty_grasp_frames = -1;
+  CHECK_THROWS_AS(ap::Tracker<double>(bad), std::invalid_argument);
+}

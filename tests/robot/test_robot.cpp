@@ -161,6 +161,31 @@ TEST_CASE("dressing task detects a slipped grasp, grasps again and completes", "
   CHECK(task.grasps() == 2);
 }
 
+TEST_CASE("dressing task: a hand that no longer holds the garment fails the lift", "[robot]") {
+  using abcm::robot::DressingPhase;
+  abcm::robot::DressingTask<double> task;
+  abcm::robot::DressingObservation<double> obs;
+  obs.grasped = true;
+  obs.opening_size = 0.3;
+  CHECK(task.update(obs) == DressingPhase::Lift);
+  CHECK(task.update(obs) == DressingPhase::Lift);
+  // S still looks fine (the model holds the rim up), but the grasp is found empty
+  obs.grasped = false;
+  CHECK(task.update(obs) == DressingPhase::Grasp);
+  CHECK(task.failures() == 1);
+  // the same in Insert
+  obs.grasped = true;
+  CHECK(task.update(obs) == DressingPhase::Lift);
+  for (double s : {0.52, 0.58, 0.6}) {
+    obs.opening_size = s;
+    task.update(obs);
+  }
+  REQUIRE(task.phase() == DressingPhase::Insert);
+  obs.grasped = false;
+  CHECK(task.update(obs) == DressingPhase::Grasp);
+  CHECK(task.failures() == 2);
+}
+
 TEST_CASE("dressing task aborts after the allowed number of failed grasps", "[robot]") {
   using abcm::robot::DressingPhase;
   abcm::robot::OpeningMonitorSettings<double> ms;

@@ -132,6 +132,16 @@ struct TrackerSettings {
   /// off instead of 54 mm with 5 mm), but on the scripted `dress` scene one seed of three lost
   /// the opening of the waist with it.
   Scalar table_contact = Scalar(0);
+  /// Empty grasps (not in the paper; 0 = off): a grasp (Garment::grasp()) whose held points
+  /// the cameras see through in this many consecutive frames holds nothing: the cloth has
+  /// slipped out of the gripper. The tracker lets it go (Garment::release(), reported in
+  /// FrameDiagnostics::released_grasps) before the vision step, so the free-space step brings
+  /// the fallen rim down and the robot learns of the slip. A frame counts when at least half
+  /// of the grasp's points show, in some camera, a surface farther than the point by more than
+  /// `free_space_margin` at every pixel within `free_space_window` of their projection, and no
+  /// camera sees any of them on the surface (within `visibility_margin`). A gripper that
+  /// hides its points (a nearer surface) never counts: no evidence either way.
+  int empty_grasp_frames = 0;
   SolverSettings<Scalar> solver = [] {
     SolverSettings<Scalar> s;
     s.iterations = 10;
@@ -164,6 +174,9 @@ struct OpeningDiagnostics {
 template <class Scalar>
 struct FrameDiagnostics {
   std::vector<OpeningDiagnostics<Scalar>> openings;  ///< one per opening
+  /// Grasps the tracker let go of in this frame: the cameras saw through their points
+  /// (TrackerSettings::empty_grasp_frames). Empty in most frames.
+  std::vector<int> released_grasps;
   std::size_t edge_pixels = 0;              ///< edge pixels found in all regions of interest
   int cameras = 1;                          ///< cameras whose frames were fused
   int occluded_openings = 0;                ///< openings not moved by vision
@@ -220,8 +233,8 @@ class Tracker {
         !(s.prediction >= Scalar(0) && s.prediction <= Scalar(1)) ||
         !(s.icp_min_improvement > Scalar(0)) || !(s.icp_max_rotation >= Scalar(0)) ||
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
-        !(s.free_space_margin >= Scalar(0)) || !(s.grasp_trust_length >= Scalar(0)) ||
-        !(s.table_contact >= Scalar(0)) ||
+        s.empty_grasp_frames < 0 || !(s.free_space_margin >= Scalar(0)) ||
+        !(s.grasp_trust_length >= Scalar(0)) || !(s.table_contact >= Scalar(0)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
         s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
         s.foreign_edge_margin > 16 ||
@@ -243,6 +256,8 @@ class Tracker {
         views_[c].detector->set_settings(cameras_[c].edges);
     }
     edge_buffer_.resize(3, s.max_edge_points);
+    empty_runs_.reserve(4);  // grasp ids: no allocation per frame for up to four
+    diag_.released_grasps.reserve(4);
   }
   /// The settings.
   const TrackerSettings<Scalar>& settings() const { return settings_; }
@@ -316,6 +331,7 @@ class Tracker {
     for (std::size_t c = 0; c < count; ++c)
       if (views_[c].usable) project_model(garment, c, *frames[c].cloud, views_[c].mask);
     fuse_occlusion_and_visibility(garment);
+    release_empty_grasps(garment, frames, count);
     for (std::size_t c = 0; c < count; ++c) {
       View& view = views_[c];
       if (!view.usable) continue;
@@ -711,6 +727,74 @@ class Tracker {
     }
   }
 
+  // What camera c sees at model point p: a surface farther than it by more than
+  // `free_space_margin` at every pixel within `free_space_window` of its projection (Through,
+  // `nearest` the nearest of them), a surface within `visibility_margin` of it at its pixel
+  // (On), or neither (Other).
+  enum class Sight { Through, On, Other };
+  template <class Cloud>
+  Sight sight(std::size_t c, const Vec3<Scalar>& pc, const Cloud& cloud, Scalar* nearest) const {
+    const auto& K = views_[c].intrinsics;
+    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)),
+              r = settings_.free_space_window;
+    Scalar u, v;
+    int ui, vi;
+    if (!K.project(pc, u, v) || !pixel_in_image(u, v, W, H, r, ui, vi)) return Sight::Other;
+    const Scalar zc = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
+    if (std::abs(zc - pc(2)) <= settings_.visibility_margin) return Sight::On;
+    Scalar zmin = std::numeric_limits<Scalar>::infinity();
+    for (int y = vi - r; y <= vi + r; ++y)
+      for (int x = ui - r; x <= ui + r; ++x) {
+        const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
+        // any missing or nearer pixel vetoes: NaN (no depth), a depth beyond kMaxDepth (Inf,
+        // garbage)
+        if (!(z > pc(2) + settings_.free_space_margin) || !(z < kMaxDepth)) return Sight::Other;
+        zmin = std::min(zmin, z);
+      }
+    if (nearest) *nearest = zmin;
+    return Sight::Through;
+  }
+
+  // Empty grasps: counts, per grasp id, the consecutive frames in which the cameras see
+  // through its points, and lets go of those at `empty_grasp_frames` (released_grasps).
+  template <class Cloud>
+  void release_empty_grasps(Garment<Scalar>& garment, const CameraFrame<Cloud>* frames,
+                            std::size_t count) {
+    diag_.released_grasps.clear();
+    if (settings_.empty_grasp_frames <= 0) return;
+    for (auto& run : empty_runs_)
+      run.held = run.through = run.seen = 0;
+    const auto& x = garment.store().positions();
+    for (const auto& g : garment.solver().template constraints<GraspConstraint<Scalar>>()) {
+      EmptyRun* run = nullptr;
+      for (auto& r : empty_runs_)
+        if (r.id == g.grasp_id) run = &r;
+      if (!run) {
+        empty_runs_.push_back(EmptyRun{g.grasp_id, 0, 0, 0, 0});
+        run = &empty_runs_.back();
+      }
+      ++run->held;
+      bool through = false, seen = false;
+      for (std::size_t c = 0; c < count; ++c) {
+        if (!views_[c].usable) continue;
+        const Sight v = sight(c, to_camera(c, x.col(g.particle_index)), *frames[c].cloud, nullptr);
+        through = through || v == Sight::Through;
+        seen = seen || v == Sight::On;
+      }
+      run->through += through ? 1 : 0;
+      run->seen += seen ? 1 : 0;
+    }
+    for (auto& run : empty_runs_) {
+      const bool empty = run.held > 0 && run.seen == 0 && 2 * run.through >= run.held;
+      run.frames = empty ? run.frames + 1 : 0;
+      if (run.frames >= settings_.empty_grasp_frames) {
+        garment.release(run.id);
+        diag_.released_grasps.push_back(run.id);
+        run.frames = 0;
+      }
+    }
+  }
+
   // Camera 0's table plane in the model frame: unit normal `n` (up, toward the camera) and a
   // point `p0`. False when there is no usable table plane.
   bool table_plane(Vec3<Scalar>& n, Vec3<Scalar>& p0) const {
@@ -793,30 +877,12 @@ class Tracker {
   template <class DP, class Cloud>
   int free_space_step(std::size_t c, Eigen::MatrixBase<DP>& P, const Cloud& cloud,
                       const int* edge_counts) const {
-    const auto& K = views_[c].intrinsics;
-    const int W = int(cloud_width(cloud)), H = int(cloud_height(cloud)),
-              r = settings_.free_space_window;
     int moved = 0;
     for (Index i = 0; i < P.cols(); ++i) {
       if (edge_counts && edge_counts[i] > 0) continue;
       const Vec3<Scalar> pc = to_camera(c, P.col(i));
-      Scalar u, v;
-      int ui, vi;
-      if (!K.project(pc, u, v) || !pixel_in_image(u, v, W, H, r, ui, vi)) continue;
-      // the nearest surface seen around the projection; any missing or nearer pixel vetoes
-      Scalar nearest = std::numeric_limits<Scalar>::infinity();
-      bool through = true;
-      for (int y = vi - r; y <= vi + r && through; ++y)
-        for (int x = ui - r; x <= ui + r; ++x) {
-          const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
-          // NaN (no depth) vetoes too, and so does a depth beyond kMaxDepth (Inf, garbage)
-          if (!(z > pc(2) + settings_.free_space_margin) || !(z < kMaxDepth)) {
-            through = false;
-            break;
-          }
-          nearest = std::min(nearest, z);
-        }
-      if (!through) continue;
+      Scalar nearest;
+      if (sight(c, pc, cloud, &nearest) != Sight::Through) continue;
       const Scalar scale = Scalar(1) + settings_.free_space_gain * (nearest - pc(2)) / pc(2);
       P.col(i) = to_model(c, pc * scale);
       ++moved;
@@ -836,6 +902,12 @@ class Tracker {
   FrameDiagnostics<Scalar> diag_;
   Points3<Scalar> edge_buffer_, backup_;
   std::vector<char> resting_;  // per store point: it rests on the table (table_contact)
+  struct EmptyRun {            // release_empty_grasps(): one grasp id
+    int id;
+    int held, through, seen;  // its points this frame: all, seen through, seen on the surface
+    int frames;               // consecutive frames seen through
+  };
+  std::vector<EmptyRun> empty_runs_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> held_d2_;  // damp_near_grasp(): squared distances
   Points3<Scalar> velocity_, previous_;               // per opening: centre motion and last centre
   VoronoiWorkspace<Scalar> voronoi_;

@@ -41,15 +41,19 @@ inline const char* dressing_phase_name(DressingPhase p) {
 template <class Scalar>
 struct DressingObservation {
   Scalar opening_size = Scalar(0);  ///< S of b_0 (Eq. 26) from the tracker
-  bool grasped = false;             ///< the hand holds the garment (grasp executed)
-  bool rod_at_target = false;       ///< the rod tip has reached the end of the path
+  /// The hand holds the garment: the grasp closed on cloth, and nothing (a force sensor, the
+  /// tracker's empty-grasp test, TrackerSettings::empty_grasp_frames) says it has let go. False
+  /// in Lift or Insert is a failure, like a collapse of S.
+  bool grasped = false;
+  bool rod_at_target = false;  ///< the rod tip has reached the end of the path
 };
 
 /// @brief Sequencing of Sec. VIII-C with failure detection (Fig. 8).
 ///
 /// Grasp -> Lift (while the OpeningMonitor reports Closed) -> Insert (once Open) ->
-/// Done. A Failed monitor state in Lift or Insert (the garment slipped) sends the
-/// task back to Grasp, up to `max_grasps` grasps in total.
+/// Done. A Failed monitor state in Lift or Insert (the garment slipped), or a hand that no
+/// longer holds the garment there (DressingObservation::grasped false), sends the task back to
+/// Grasp, up to `max_grasps` grasps in total.
 template <class Scalar>
 class DressingTask {
  public:
@@ -72,7 +76,7 @@ class DressingTask {
       case DressingPhase::Lift:
       case DressingPhase::Insert: {
         const OpeningState s = monitor_.update(obs.opening_size);
-        if (s == OpeningState::Failed) {
+        if (s == OpeningState::Failed || !obs.grasped) {
           ++failures_;
           phase_ = grasps_ >= max_grasps_ ? DressingPhase::Aborted : DressingPhase::Grasp;
         } else if (phase_ == DressingPhase::Lift && s == OpeningState::Open) {
