@@ -73,7 +73,7 @@ struct DressTrialOptions {
   /// `restore_track_time` s before the next grasp is planned.
   bool restore_after_failure = true;
   double restore_track_time = 0.3;  ///< s (see restore_after_failure)
-  /// The camera is set up to see the garment lying and up to this height (m) above the table
+  /// The camera is set up to see the entry opening and up to this height (m) above the table
   /// (detail::camera_seeing): the lift happens in view.
   double camera_headroom = 0.25;
   bool verbose = false;  ///< a line per frame on stdout
@@ -239,28 +239,37 @@ inline Iso robot_placement(const robot::SerialChain<double>& rod_arm,
   return best;
 }
 
-/// @brief The sensor set up to see the work: `cam` moved back along its line of sight (from
-/// its target, the table origin, in steps of 5 %, up to twice as far) until every corner of
-/// the box around the cloth particles `cloth`, from the table to `above` m over it, projects at
-/// least 10 pixels inside the image. An adult's pants (1 m long) do not fit the view of the
-/// default overhead Kinect 0.9 m above the table, and their lifted waist leaves it.
-inline sim::Camera<double> camera_seeing(const sim::Camera<double>& cam,
-                                         const Points3<double>& cloth, double above) {
-  const Vec3<double> lo = cloth.rowwise().minCoeff(), hi = cloth.rowwise().maxCoeff();
+/// @brief The sensor set up to see the work: the box `lo`..`hi` (table frame; the entry
+/// opening and the space its lift needs) must project at least 10 pixels inside the image.
+/// `cam` is kept when it does; else it is moved, its orientation kept, toward the box's centre
+/// along the table in 2 cm steps (up to 0.6 m: the view keeps its resolution), and if that is
+/// not enough it is also moved back along its line of sight in 5 % steps (up to twice as far).
+/// An adult's pants (1 m long) do not fit the view of the default overhead Kinect 0.9 m above
+/// the table, and their lifted waist left it.
+inline sim::Camera<double> camera_seeing(const sim::Camera<double>& cam, const Vec3<double>& lo,
+                                         const Vec3<double>& hi) {
   const auto& K = cam.intrinsics;
-  for (int step = 0; step <= 20; ++step) {
-    sim::Camera<double> c = cam;
-    c.translation = (1.0 + 0.05 * step) * cam.translation;
-    bool seen = true;
-    for (int corner = 0; corner < 8 && seen; ++corner) {
+  const auto sees = [&](const sim::Camera<double>& c) {
+    for (int corner = 0; corner < 8; ++corner) {
       const Vec3<double> p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
-                           corner & 4 ? std::max(hi.z(), above) : 0.0);
+                           corner & 4 ? hi.z() : lo.z());
       const auto uv = c.project(c.to_camera(p));
-      seen = uv.allFinite() && uv.x() >= 10 && uv.x() <= K.width - 11 && uv.y() >= 10 &&
-             uv.y() <= K.height - 11;
+      if (!(uv.allFinite() && uv.x() >= 10 && uv.x() <= K.width - 11 && uv.y() >= 10 &&
+            uv.y() <= K.height - 11))
+        return false;
     }
-    if (seen || step == 20) return c;
-  }
+    return true;
+  };
+  if (sees(cam)) return cam;
+  Vec3<double> toward = 0.5 * (lo + hi) - cam.translation;
+  toward.z() = 0;
+  if (toward.norm() > 1e-9) toward.normalize();
+  for (int back = 0; back <= 20; ++back)
+    for (int shift = 0; shift <= 30; ++shift) {
+      sim::Camera<double> c = cam;
+      c.translation = (1.0 + 0.05 * back) * cam.translation + 0.02 * shift * toward;
+      if (sees(c)) return c;
+    }
   return cam;
 }
 
@@ -293,8 +302,18 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ws.rod_radius = opt.rod_radius;
   ws.render_robot = opt.render_robot;
   {  // the sensor sees the garment and its lifted entry (camera_seeing)
-    const sim::DressingWorld<double> probe(opt.category, opt.seed, so, ws);
-    so.camera = detail::camera_seeing(so.camera, probe.cloth().positions(), opt.camera_headroom);
+    sim::DressingWorld<double> probe(opt.category, opt.seed, so, ws);
+    sim::Frame<double> first;
+    probe.render(first);
+    std::size_t e = 0;
+    while (e + 1 < first.truth.openings.size() && !first.truth.openings[e].entry)
+      ++e;
+    const auto& loop = first.truth.openings.at(e).loop_table;
+    Vec3<double> lo = loop.rowwise().minCoeff().array() - 0.05, hi = loop.rowwise().maxCoeff();
+    hi.head<2>().array() += 0.05;
+    lo.z() = 0;
+    hi.z() = std::max(hi.z(), opt.camera_headroom);
+    so.camera = detail::camera_seeing(so.camera, lo, hi);
   }
   sim::DressingWorld<double> world(opt.category, opt.seed, so, ws);
   const auto& cam = world.scenario().camera();
