@@ -740,19 +740,25 @@ class Tracker {
     Scalar u, v;
     int ui, vi;
     if (!K.project(pc, u, v) || !pixel_in_image(u, v, W, H, r, ui, vi)) return Sight::Other;
-    const Scalar zc = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
-    if (std::abs(zc - pc(2)) <= settings_.visibility_margin) return Sight::On;
     Scalar zmin = std::numeric_limits<Scalar>::infinity();
-    for (int y = vi - r; y <= vi + r; ++y)
+    bool through = true;
+    for (int y = vi - r; y <= vi + r && through; ++y)
       for (int x = ui - r; x <= ui + r; ++x) {
         const Scalar z = Scalar(CloudTraits<Cloud>::point(cloud, x, y)(2));
         // any missing or nearer pixel vetoes: NaN (no depth), a depth beyond kMaxDepth (Inf,
         // garbage)
-        if (!(z > pc(2) + settings_.free_space_margin) || !(z < kMaxDepth)) return Sight::Other;
+        if (!(z > pc(2) + settings_.free_space_margin) || !(z < kMaxDepth)) {
+          through = false;
+          break;
+        }
         zmin = std::min(zmin, z);
       }
-    if (nearest) *nearest = zmin;
-    return Sight::Through;
+    if (through) {
+      if (nearest) *nearest = zmin;
+      return Sight::Through;
+    }
+    const Scalar zc = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
+    return std::abs(zc - pc(2)) <= settings_.visibility_margin ? Sight::On : Sight::Other;
   }
 
   // Empty grasps: counts, per grasp id, the consecutive frames in which the cameras see
