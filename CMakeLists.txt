@@ -29,7 +29,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)  # abcm::perception: worker threads
-find_package(ZLIB REQUIRED)     # abcm::io: PNG
+find_package(PNG REQUIRED)      # abcm::io: PNG through libpng (libpng-dev)
 
 # ---------------------------------------------------------------------------
 # Header-only layers (see docs/user-guide.md "Layers"). Each is an INTERFACE target, a
@@ -54,7 +54,7 @@ foreach(comp IN LISTS ABCM_COMPONENTS)
   add_library(abcm::${comp} ALIAS abcm_${comp})
   set_target_properties(abcm_${comp} PROPERTIES EXPORT_NAME ${comp})
 endforeach()
-target_link_libraries(abcm_io INTERFACE abcm ZLIB::ZLIB)
+target_link_libraries(abcm_io INTERFACE abcm PNG::PNG)
 target_link_libraries(abcm_sim INTERFACE abcm abcm_io)
 target_link_libraries(abcm_perception INTERFACE abcm Threads::Threads)
 target_link_libraries(abcm_init INTERFACE abcm)

@@ -5,7 +5,7 @@
 # One export set per component: abcm-<component>-targets.cmake. The package configuration
 # (cmake/abcmConfig.cmake.in) loads the core and only the components asked for, and looks for a
 # component's third-party dependencies only then: the Eigen-only core configures on a machine
-# without zlib's development files.
+# without libpng's and zlib's development files.
 
 # Everything installed is a header, data or a generated file: `cmake --install` and CPack need
 # no build of the tests and tools first.
@@ -59,7 +59,7 @@ install(FILES ${PROJECT_BINARY_DIR}/install-config/abcmConfig.cmake
 
 # pkg-config: abcm (core) and abcm-<component>, relocatable through ${pcfiledir}.
 set(ABCM_PC_REQUIRES_abcm "eigen3 >= 3.3")
-set(ABCM_PC_REQUIRES_io "abcm zlib")
+set(ABCM_PC_REQUIRES_io "abcm libpng")
 set(ABCM_PC_REQUIRES_sim "abcm-io")
 set(ABCM_PC_REQUIRES_perception "abcm")
 set(ABCM_PC_FLAGS_perception "-pthread")
@@ -101,7 +101,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_NAME abcm-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_ARCHITECTURE all)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libeigen3-dev (>= 3.3)")
-set(CPACK_DEBIAN_DEV_PACKAGE_RECOMMENDS "zlib1g-dev, pkg-config")
+set(CPACK_DEBIAN_DEV_PACKAGE_RECOMMENDS "libpng-dev, pkg-config")
 set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS "libopencv-dev, libpcl-dev, libsensor-msgs-dev, python3-abcm")
 set(CPACK_COMPONENT_DEV_DESCRIPTION
     "${PROJECT_DESCRIPTION} (header-only C++17 library)")

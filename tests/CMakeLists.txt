@@ -59,7 +59,7 @@ endforeach()
 
 # Packaging (label `package`): install into a temporary prefix, then configure, build and run a
 # separate project (tests/consumer) against it with find_package(abcm); the same against the
-# build tree, the Eigen-only core with ZLIB made unfindable, pkg-config, and the Debian package
+# build tree, the Eigen-only core with libpng and zlib made unfindable, pkg-config, and the Debian package
 # from CPack (unpacked, not installed: .ci/deb-install installs it for real).
 set(_consumer_src ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 set(_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix)
@@ -91,7 +91,8 @@ function(abcm_consumer_test name fixture env)
 endfunction()
 abcm_consumer_test(consumer abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix})
 abcm_consumer_test(core_without_zlib abcm_installed "" -DCMAKE_PREFIX_PATH=${_prefix}
-                   -DABCM_CONSUMER_CORE_ONLY=ON -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON)
+                   -DABCM_CONSUMER_CORE_ONLY=ON -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON
+                   -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON)
 abcm_consumer_test(build_tree "" "" -Dabcm_DIR=${PROJECT_BINARY_DIR})
 abcm_consumer_test(deb abcm_deb "ABCM_TEMPLATE_DIR=${_deb_root}/usr/share/abcm/templates"
                    -DCMAKE_PREFIX_PATH=${_deb_root}/usr)

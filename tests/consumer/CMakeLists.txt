@@ -4,8 +4,8 @@
 # the installed package, the build tree and the Debian package.
 #
 #   -DABCM_CONSUMER_CORE_ONLY=ON  asks for the Eigen-only core and checks that it needs nothing
-#                                 else (run with -DCMAKE_DISABLE_FIND_PACKAGE_ZLIB=ON: as on a
-#                                 machine without zlib's development files).
+#                                 else (run with -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON and _ZLIB:
+#                                 as on a machine without libpng's and zlib's development files).
 #   -DABCM_CONSUMER_ADAPTER=opencv|pcl|ros  builds the consumer of that adapter instead.
 cmake_minimum_required(VERSION 3.16)
 project(abcm_consumer LANGUAGES CXX)
@@ -21,13 +21,13 @@ endif()
 
 if(ABCM_CONSUMER_CORE_ONLY)
   find_package(abcm 0.1 REQUIRED)
-  if(TARGET ZLIB::ZLIB OR TARGET Threads::Threads OR TARGET abcm::io)
-    message(FATAL_ERROR "abcm's core loaded ZLIB, Threads or a component nobody asked for")
+  if(TARGET PNG::PNG OR TARGET ZLIB::ZLIB OR TARGET Threads::Threads OR TARGET abcm::io)
+    message(FATAL_ERROR "abcm's core loaded PNG, ZLIB, Threads or a component nobody asked for")
   endif()
-  if(CMAKE_DISABLE_FIND_PACKAGE_ZLIB)
+  if(CMAKE_DISABLE_FIND_PACKAGE_PNG)
     find_package(abcm 0.1 QUIET COMPONENTS io)
-    if(abcm_io_FOUND OR NOT abcm_NOT_FOUND_MESSAGE MATCHES "io needs ZLIB")
-      message(FATAL_ERROR "abcm::io without ZLIB: found=${abcm_io_FOUND}, "
+    if(abcm_io_FOUND OR NOT abcm_NOT_FOUND_MESSAGE MATCHES "io needs PNG")
+      message(FATAL_ERROR "abcm::io without PNG: found=${abcm_io_FOUND}, "
                           "message '${abcm_NOT_FOUND_MESSAGE}'")
     endif()
   endif()

@@ -380,13 +380,15 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
     CHECK_THROWS_AS(decode8(bad), IoError);
   }
   expect(Bytes{'G', 'I', 'F', '8', '9', 'a', 0, 0, 0, 0}, "bad signature");
-  expect(Bytes(good.begin(), good.begin() + 16), "truncated PNG chunk");
-  expect(Bytes(good.begin(), good.begin() + 24), "runs past the end of the file");
-  expect(Bytes(good.begin(), good.end() - 12), "no IEND");
+  expect(Bytes(good.begin(), good.begin() + 16),
+         "PNG: truncated file (13 bytes wanted at byte 16 of 16)");
+  expect(Bytes(good.begin(), good.begin() + 24),
+         "PNG: truncated file (13 bytes wanted at byte 16 of 24)");
+  expect(Bytes(good.begin(), good.end() - 12), "PNG: truncated file");
   {
     Bytes bad = good;
     bad[30] ^= 0xff;  // inside IHDR data
-    expect(bad, "CRC mismatch in PNG chunk IHDR");
+    expect(bad, "PNG: IHDR: CRC error");
   }
   const Bytes sig = {137, 80, 78, 71, 13, 10, 26, 10};
   auto with_chunks = [&](const std::vector<std::pair<std::string, Bytes>>& chunks) {
@@ -399,64 +401,75 @@ TEST_CASE("png: malformed files are rejected with a clear error", "[io][png]") {
   build_png(spec, sample, &raw);
   const Bytes idat = zlib_compress(raw);
   const Bytes ihdr = ihdr_body(6, 5, 8, 2, 0);
-  expect(with_chunks({{"IDAT", idat}, {"IEND", {}}}), "does not start with IHDR");
+  expect(with_chunks({{"IDAT", idat}, {"IEND", {}}}), "Missing IHDR before IDAT");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 3, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "invalid PNG colour type 2 with bit depth 3");
+         "Invalid IHDR data (libpng warned: Invalid color type/bit depth combination");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 5, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "invalid PNG colour type 5");
+         "Invalid IHDR data (libpng warned: Invalid color type in IHDR)");
   expect(with_chunks({{"IHDR", ihdr_body(0, 5, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "invalid PNG size 0 x 5");
+         "Image width is zero in IHDR");
   expect(with_chunks({{"IHDR", ihdr_body(100000, 100000, 16, 6, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "exceeds the limit 8388608 (ReadLimits::max_pixels)");
   // A size that needs 24 MB of scanlines, with a few bytes of data: refused before allocating.
   expect(with_chunks({{"IHDR", ihdr_body(2800, 2800, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
          "compressed bytes cannot hold");
   expect(with_chunks({{"IHDR", ihdr_body(6, 5, 8, 2, 2)}, {"IDAT", idat}, {"IEND", {}}}),
-         "interlace method 2");
-  expect(with_chunks({{"IHDR", Bytes(12, 1)}, {"IDAT", idat}, {"IEND", {}}}), "length 12");
+         "Unknown interlace method in IHDR");
+  expect(with_chunks({{"IHDR", Bytes(12, 1)}, {"IDAT", idat}, {"IEND", {}}}), "PNG: IHDR: invalid");
   expect(with_chunks({{"IHDR", ihdr}, {"IHDR", ihdr}, {"IDAT", idat}, {"IEND", {}}}),
-         "duplicate IHDR");
-  expect(with_chunks({{"IHDR", ihdr}, {"IEND", {}}}), "no IDAT");
+         "PNG: IHDR: out of place");
+  expect(with_chunks({{"IHDR", ihdr}, {"IEND", {}}}), "PNG: IEND: out of place");
   expect(with_chunks({{"IHDR", ihdr}, {"ABCD", {1}}, {"IDAT", idat}, {"IEND", {}}}),
-         "unsupported critical PNG chunk ABCD");
-  expect(
-      with_chunks({{"IHDR", ihdr}, {"IDAT", idat}, {"tEXt", {'a'}}, {"IDAT", idat}, {"IEND", {}}}),
-      "not consecutive");
+         "PNG: ABCD: unhandled critical chunk");
+  {
+    // The image data split by another chunk: the zlib stream stops short.
+    const Bytes first(idat.begin(), idat.begin() + long(idat.size() / 2));
+    const Bytes second(idat.begin() + long(idat.size() / 2), idat.end());
+    expect(with_chunks(
+               {{"IHDR", ihdr}, {"IDAT", first}, {"tEXt", {'a'}}, {"IDAT", second}, {"IEND", {}}}),
+           "PNG: Not enough image data");
+    // IDAT chunks after the complete stream are ignored (libpng), the image is unchanged.
+    const Bytes trailing = with_chunks(
+        {{"IHDR", ihdr}, {"IDAT", idat}, {"tEXt", {'a'}}, {"IDAT", idat}, {"IEND", {}}});
+    CHECK(decode8(trailing).data ==
+          decode8(with_chunks({{"IHDR", ihdr}, {"IDAT", idat}, {"IEND", {}}})).data);
+  }
   expect(with_chunks({{"IHDR", ihdr_body(6, 6, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "truncated PNG image data (the zlib stream ends after 95 bytes)");
+         "PNG: Not enough image data");
   expect(with_chunks({{"IHDR", ihdr_body(6, 4, 8, 2, 0)}, {"IDAT", idat}, {"IEND", {}}}),
-         "PNG image data is longer than the image");
+         "PNG: IDAT: Too much image data");
   expect(with_chunks({{"IHDR", ihdr}, {"IDAT", Bytes(idat.begin(), idat.end() - 6)}, {"IEND", {}}}),
-         "truncated PNG image data");
+         "PNG: Not enough image data");
   {
     Bytes garbage(40);
     for (std::size_t i = 0; i < garbage.size(); ++i)
       garbage[i] = std::uint8_t(i * 97 + 13);
     expect(with_chunks({{"IHDR", ihdr}, {"IDAT", garbage}, {"IEND", {}}}),
-           "corrupt PNG image data");
+           "PNG: IDAT: incorrect header check");
   }
   {
     Bytes bad_raw = raw;
     bad_raw[0] = 7;
     expect(with_chunks({{"IHDR", ihdr}, {"IDAT", zlib_compress(bad_raw)}, {"IEND", {}}}),
-           "invalid PNG filter type 7 in row 0");
+           "PNG: bad adaptive filter value");
   }
   {
     const Bytes pal_ihdr = ihdr_body(2, 1, 8, 3, 0);
     const Bytes pal_idat = zlib_compress(Bytes{0, 0, 2});
-    expect(with_chunks({{"IHDR", pal_ihdr}, {"IDAT", pal_idat}, {"IEND", {}}}), "without PLTE");
+    expect(with_chunks({{"IHDR", pal_ihdr}, {"IDAT", pal_idat}, {"IEND", {}}}),
+           "PNG: IDAT: Missing PLTE before IDAT");
     expect(
         with_chunks({{"IHDR", pal_ihdr}, {"PLTE", Bytes(6, 9)}, {"IDAT", pal_idat}, {"IEND", {}}}),
         "palette index 2 at pixel (1, 0) out of range (palette has 2 entries)");
     expect(
         with_chunks({{"IHDR", pal_ihdr}, {"PLTE", Bytes(7, 9)}, {"IDAT", pal_idat}, {"IEND", {}}}),
-        "invalid PLTE chunk length 7");
+        "PNG: PLTE: invalid");
     expect(with_chunks({{"IHDR", pal_ihdr},
                         {"PLTE", Bytes(6, 9)},
                         {"tRNS", Bytes(3, 1)},
                         {"IDAT", pal_idat},
                         {"IEND", {}}}),
-           "tRNS chunk longer than the palette");
+           "PNG: tRNS: invalid");
   }
   // Missing file, bad writer input.
   CHECK_THROWS_WITH(abcm::io::read_png8("/nonexistent/x.png"),

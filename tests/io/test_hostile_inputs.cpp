@@ -239,12 +239,12 @@ TEST_CASE("hostile png: the pixel limit holds before any allocation; low bit dep
   const Bytes longer = png_of_chunks(
       {{"IHDR", ihdr_body(w, h, 1, 0, 0)}, {"IDAT", zlib_compress(raw)}, {"IEND", {}}});
   CHECK_THROWS_WITH(abcm::io::decode_png8(longer.data(), longer.size(), "bits.png"),
-                    Catch::Contains("longer than the image"));
+                    Catch::Contains("PNG: IDAT: Too much image data"));
   raw.resize(raw.size() / 2);
   const Bytes shorter = png_of_chunks(
       {{"IHDR", ihdr_body(w, h, 1, 0, 0)}, {"IDAT", zlib_compress(raw)}, {"IEND", {}}});
   CHECK_THROWS_WITH(abcm::io::decode_png8(shorter.data(), shorter.size(), "bits.png"),
-                    Catch::Contains("truncated PNG image data"));
+                    Catch::Contains("PNG: Not enough image data"));
 }
 
 TEST_CASE("hostile pcd: announced points obey max_points; infinite coordinates fail",
