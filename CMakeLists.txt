@@ -119,6 +119,7 @@ endif()
 if(ABCM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  include(abcmDoxygen)  # docs:doxygen, the API reference
 endif()
 if(ABCM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -77,8 +77,9 @@ inline Mask polygon_mask(const Eigen::Matrix2Xd& poly, int width, int height) {
 
 /// @brief Running mean and (population) standard deviation of a series of values.
 struct RunningStats {
-  double sum = 0, sum_sq = 0;  ///< sums of values and squares
-  long count = 0;              ///< number of values
+  double sum = 0;     ///< sum of the values
+  double sum_sq = 0;  ///< sum of the squares of the values
+  long count = 0;     ///< number of values
   /// Adds one value.
   void add(double x) {
     sum += x;

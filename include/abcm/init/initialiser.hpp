@@ -22,6 +22,7 @@ namespace abcm::init {
 struct GarmentPrior {
   std::string category;      ///< category name (garment_category_from_name() spelling)
   Eigen::Matrix2Xd outline;  ///< 2 x n counter-clockwise outline
+  /// One opening: a segment of the outline from t_a to t_b.
   struct Opening {
     std::string name;  ///< opening name
     Index from = 0;    ///< outline index of t_a

@@ -192,10 +192,11 @@ struct OpeningSearchSettings {
 
 /// @brief The opening segment found on the extracted polygon.
 struct FoundOpening {
-  Index from = 0;        ///< polygon index of \f$ v_a \f$
-  Index to = 0;          ///< polygon index of \f$ v_b \f$ (reached from `from` counter-clockwise)
-  Eigen::Vector2d a, b;  ///< the end points
-  double cost = 0;       ///< F of Eq. (25)
+  Index from = 0;     ///< polygon index of \f$ v_a \f$
+  Index to = 0;       ///< polygon index of \f$ v_b \f$ (reached from `from` counter-clockwise)
+  Eigen::Vector2d a;  ///< the end point at `from` (\f$ v_a \f$)
+  Eigen::Vector2d b;  ///< the end point at `to` (\f$ v_b \f$)
+  double cost = 0;    ///< F of Eq. (25)
 };
 
 namespace detail {

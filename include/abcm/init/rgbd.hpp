@@ -43,7 +43,10 @@ struct RgbdFrame {
   const Depth* depth = nullptr;          ///< registered depth image, or null for colour only
   std::size_t depth_row_stride = 0;      ///< Depth elements between rows (0: width)
   double depth_scale = 1.0;              ///< metres per depth unit (0.001 for millimetres)
-  double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  ///< pinhole intrinsics (pixels)
+  double fx = 525;                       ///< pinhole focal length along u (pixels)
+  double fy = 525;                       ///< pinhole focal length along v (pixels)
+  double cx = 319.5;                     ///< principal point u (pixels)
+  double cy = 239.5;                     ///< principal point v (pixels)
 };
 
 /// @brief The RGB-D frame of a rendered frame and its camera, duck-typed so that init does
@@ -134,7 +137,10 @@ struct RgbdInitialisation {
   Eigen::Matrix<Scalar, 3, 3> table_from_camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Vec3<Scalar> table_from_camera_translation = Vec3<Scalar>::Zero();  ///< t of the pose above
   GarmentGeometry<Scalar> geometry;  ///< openings and skeleton in the table frame (metric)
-  double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  ///< the frame's intrinsics (pixels)
+  double fx = 525;                   ///< the frame's focal length along u (pixels)
+  double fy = 525;                   ///< the frame's focal length along v (pixels)
+  double cx = 319.5;                 ///< the frame's principal point u (pixels)
+  double cy = 239.5;                 ///< the frame's principal point v (pixels)
 
   /// Pixel (u, v) of a point of the polygon frame (table metres or mirrored pixels).
   Eigen::Vector2d to_pixel(const Eigen::Vector2d& q) const {

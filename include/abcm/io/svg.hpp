@@ -265,9 +265,16 @@ struct PlotOptions {
 
 /// @brief The axes of a line plot: data ranges, tick values and the mapping to pixels.
 struct PlotFrame {
-  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;            ///< data range shown
-  double left = 0, right = 1, top = 0, bottom = 1;  ///< plot area in pixels
-  std::vector<double> x_ticks, y_ticks;             ///< tick values (data units)
+  double x0 = 0;                ///< smallest x shown (data units)
+  double x1 = 1;                ///< largest x shown (data units)
+  double y0 = 0;                ///< smallest y shown (data units)
+  double y1 = 1;                ///< largest y shown (data units)
+  double left = 0;              ///< left edge of the plot area (pixels)
+  double right = 1;             ///< right edge of the plot area (pixels)
+  double top = 0;               ///< top edge of the plot area (pixels)
+  double bottom = 1;            ///< bottom edge of the plot area (pixels)
+  std::vector<double> x_ticks;  ///< x tick values (data units)
+  std::vector<double> y_ticks;  ///< y tick values (data units)
   /// Pixel x of data x.
   double px(double x) const { return left + (x - x0) / (x1 - x0) * (right - left); }
   /// Pixel y of data y (up in data is up in the picture).

@@ -23,7 +23,9 @@ namespace abcm::sim {
 /// normal (0, 0, 1).
 template <class Scalar_>
 struct TableContactConstraint {
+  /// The scalar type (float or double).
   using Scalar = Scalar_;
+  /// Number of points the constraint couples: one (a unary constraint).
   static constexpr int arity = 1;
 
   Index index = 0;                      ///< store index of the particle

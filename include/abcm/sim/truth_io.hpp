@@ -184,7 +184,9 @@ FrameTruth<Scalar> frame_truth_from_json(const io::Json& j, const std::string& c
 /// @brief A whole ground_truth.json: the run's description and every frame's truth.
 template <class Scalar>
 struct RecordingTruth {
-  std::string category, size, scenario;    ///< garment category, template size, scenario
+  std::string category;                    ///< garment category
+  std::string size;                        ///< template size
+  std::string scenario;                    ///< scenario name
   std::uint64_t seed = 0;                  ///< scenario seed
   std::vector<FrameTruth<Scalar>> frames;  ///< in file order (frames[k].frame is its index)
   /// The truth of frame `frame`, or nullptr.

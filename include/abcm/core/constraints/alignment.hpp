@@ -50,7 +50,9 @@ Vec3<Scalar> alignment_perpendicular(const Vec3<Scalar>& u) {
 /// (skeleton points only).
 template <class Scalar_>
 struct AlignmentConstraint {
+  /// The scalar type (float or double).
   using Scalar = Scalar_;
+  /// Number of points the constraint couples: any (Eigen::Dynamic), set per instance.
   static constexpr int arity = Eigen::Dynamic;
 
   Index first = 0;                      ///< store index of the opening's first boundary point

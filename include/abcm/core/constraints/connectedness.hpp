@@ -22,7 +22,9 @@ namespace abcm {
 /// for d_c = 0), never NaN.
 template <class Scalar_>
 struct ConnectednessConstraint {
+  /// The scalar type (float or double).
   using Scalar = Scalar_;
+  /// Number of points the constraint couples: any (Eigen::Dynamic), set per instance.
   static constexpr int arity = Eigen::Dynamic;
 
   Index first = 0;                      ///< store index of the opening's first boundary point

@@ -191,7 +191,9 @@ struct Attachment {
 template <class Scalar_>
 class Garment {
  public:
+  /// The scalar type (float or double).
   using Scalar = Scalar_;
+  /// The solver of the garment's constraints (GarmentSolver).
   using Solver = GarmentSolver<Scalar>;
 
   /// @brief Builds the model from its geometry.

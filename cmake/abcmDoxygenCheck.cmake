@@ -1,0 +1,32 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Runs doxygen (cmake -DDOXYGEN=... -DDOXYFILE=... -DPREFIX=<include/abcm/> -DPENDING=<paths>
+# -P abcmDoxygenCheck.cmake) and fails on every line doxygen complains with, except those about
+# the files under PREFIX listed in PENDING (reported, counted, not failing).
+execute_process(COMMAND ${DOXYGEN} ${DOXYFILE} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+string(REPLACE "\n" ";" lines "${err}")
+set(failing 0)
+set(pending 0)
+foreach(line IN LISTS lines)
+  if(line STREQUAL "")
+    continue()
+  endif()
+  set(is_pending FALSE)
+  foreach(path IN LISTS PENDING)
+    string(FIND "${line}" "${PREFIX}${path}" at)
+    if(at EQUAL 0)
+      set(is_pending TRUE)
+    endif()
+  endforeach()
+  if(is_pending)
+    math(EXPR pending "${pending} + 1")
+    message(STATUS "pending: ${line}")
+  else()
+    math(EXPR failing "${failing} + 1")
+    message(STATUS "${line}")
+  endif()
+endforeach()
+message(STATUS "abcm doxygen: ${failing} failing, ${pending} pending (${PENDING}) warnings")
+if(failing GREATER 0 OR (NOT rc EQUAL 0 AND pending EQUAL 0))
+  message(FATAL_ERROR "abcm doxygen: undocumented public entities or doc errors (exit ${rc})")
+endif()
