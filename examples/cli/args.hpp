@@ -1,17 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file args.hpp
-/// @brief The option parser shared by the subcommands of the `abcm` tool.
+/// @brief The options of the `abcm` tool's subcommands, declared on their CLI11 apps.
 ///
-/// A subcommand declares its options, then parses its arguments in order:
+/// A subcommand declares its options with a one-line help each (main.cpp makes the CLI11
+/// subcommand, `abcm <command> --help` lists them with their defaults):
 /// @code
-///   abcm::cli::ArgParser p("abcm sim", kUsage);
-///   p.value("--frames", frames).value("--out", out).flag("--no-noise", noise, false);
-///   if (!p.parse(args)) return 0;  // --help: the usage was printed
+///   abcm::cli::Options p(app);
+///   p.value("--frames", frames, "number of frames").flag("--no-noise", noise, false, "exact");
 /// @endcode
-/// `--help` (or `-h`) prints the usage to stdout. An unknown option, a missing value or a
-/// malformed number throws UsageError naming the option; main() prints it and exits with 2.
+/// Values are checked as parse_number() / parse_number_list() do; an unknown option, a missing
+/// value or a malformed number ends the command with a message naming the option, exit code 2.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -111,101 +112,105 @@ inline std::vector<double> parse_number_list(const std::string& name, const std:
   }
 }
 
-/// @brief The options of one subcommand, declared once and parsed in order.
-class ArgParser {
+/// @brief Declares the options of one subcommand on its CLI11 app.
+class Options {
  public:
-  /// Called with the value of an option.
+  /// Called with the text of an option's value (may throw UsageError for a bad one).
   using Handler = std::function<void(const std::string& value)>;
 
-  /// @param command the command for messages, e.g. `abcm sim`.
-  /// @param usage the text `--help` prints.
-  ArgParser(std::string command, std::string usage)
-      : command_(std::move(command)), usage_(std::move(usage)) {}
+  /// @param app the subcommand's CLI11 app (owned by main()'s app).
+  explicit Options(CLI::App& app) : app_(&app) {}
 
   /// @brief `name VALUE`, stored in `target`: a std::string as given, a number checked with
-  /// parse_number(), a std::vector<double> with parse_number_list().
+  /// parse_number(), a std::vector<double> with parse_number_list(). `--help` shows `help`
+  /// and the value `target` has now as the default.
   template <class T, class = std::enable_if_t<!std::is_invocable_v<T&, const std::string&>>>
-  ArgParser& value(const std::string& name, T& target) {
-    return value(name, [&target, name](const std::string& text) {
-      if constexpr (std::is_same_v<T, std::string>)
-        target = text;
-      else if constexpr (std::is_same_v<T, std::vector<double>>)
-        target = parse_number_list(name, text);
-      else
-        target = parse_number<T>(name, text);
-    });
+  Options& value(const std::string& name, T& target, const std::string& help) {
+    CLI::Option* o = add(
+        name,
+        [&target, name](const std::string& text) {
+          if constexpr (std::is_same_v<T, std::string>)
+            target = text;
+          else if constexpr (std::is_same_v<T, std::vector<double>>)
+            target = parse_number_list(name, text);
+          else
+            target = parse_number<T>(name, text);
+        },
+        help, type_name<T>());
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!target.empty()) o->default_str(target);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      o->default_str(format_number(target));
+    }
+    return *this;
   }
 
-  /// `name VALUE`, handed to `handler` (which may throw for a bad value).
-  ArgParser& value(const std::string& name, Handler handler) {
-    options_.push_back({name, true, std::move(handler)});
+  /// `name VALUE`, handed to `handler`; `type` names the value in `--help` (e.g. `LIST`).
+  Options& value(const std::string& name, Handler handler, const std::string& help,
+                 const std::string& type = "TEXT") {
+    add(name, std::move(handler), help, type);
     return *this;
   }
 
   /// `name` without a value: sets `target` to `set`.
   template <class T>
-  ArgParser& flag(const std::string& name, T& target, T set) {
-    options_.push_back({name, false, [&target, set](const std::string&) { target = set; }});
+  Options& flag(const std::string& name, T& target, T set, const std::string& help) {
+    app_->add_flag_callback(
+        name, [&target, set] { target = set; }, help);
     return *this;
   }
 
-  /// Collects the arguments that do not start with `-` (otherwise they are an error).
-  ArgParser& positional(std::vector<std::string>& out) {
-    positional_ = &out;
+  /// The arguments that are not options (`name` in `--help`), collected in order.
+  Options& positional(const std::string& name, std::vector<std::string>& out,
+                      const std::string& help) {
+    app_->add_option(name, out, help);
     return *this;
   }
 
-  /// @brief Applies the arguments in order.
-  /// @return false if `--help` or `-h` came first (the usage is then printed to stdout).
-  /// @throws UsageError for an unknown option or a missing or malformed value.
-  bool parse(const std::vector<std::string>& args) {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--help" || a == "-h") {
-        std::fputs(usage_.c_str(), stdout);
-        return false;
+  /// Whether the option `name` was given (on the command line or in a config file).
+  bool given(const std::string& name) const { return app_->count(name) > 0; }
+
+  /// The subcommand's app.
+  CLI::App& app() const { return *app_; }
+
+  /// A number as `--help` shows a default (the shortest text that reads back the same).
+  template <class T>
+  static std::string format_number(T v) {
+    if constexpr (std::is_integral_v<T>) {
+      return std::to_string(v);
+    } else {
+      char buf[32];
+      for (int digits = 1; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof(buf), "%.*g", digits, double(v));
+        if (std::strtod(buf, nullptr) == double(v)) break;
       }
-      const Option* o = find(a);
-      if (o && o->takes_value) {
-        if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-        o->apply(args[++i]);
-      } else if (o) {
-        o->apply(std::string());
-      } else if (positional_ && !a.empty() && a[0] != '-') {
-        positional_->push_back(a);
-        continue;
-      } else {
-        throw UsageError("unknown option '" + a + "' (see " + command_ + " --help)");
-      }
-      given_.push_back(a);
+      return buf;
     }
-    return true;
-  }
-
-  /// Whether the option `name` was on the command line.
-  bool given(const std::string& name) const {
-    for (const auto& g : given_)
-      if (g == name) return true;
-    return false;
   }
 
  private:
-  struct Option {
-    std::string name;
-    bool takes_value;
-    Handler apply;
-  };
-
-  const Option* find(const std::string& name) const {
-    for (const auto& o : options_)
-      if (o.name == name) return &o;
-    return nullptr;
+  template <class T>
+  static std::string type_name() {
+    if constexpr (std::is_same_v<T, std::string>)
+      return "TEXT";
+    else if constexpr (std::is_same_v<T, std::vector<double>>)
+      return "LIST";
+    else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>)
+      return "UINT";
+    else if constexpr (std::is_integral_v<T>)
+      return "INT";
+    else
+      return "NUMBER";
   }
 
-  std::string command_, usage_;
-  std::vector<Option> options_;
-  std::vector<std::string>* positional_ = nullptr;
-  std::vector<std::string> given_;
+  CLI::Option* add(const std::string& name, Handler handler, const std::string& help,
+                   const std::string& type) {
+    CLI::Option* o = app_->add_option_function<std::string>(name, std::move(handler), help);
+    o->type_name(type);
+    return o;
+  }
+
+  CLI::App* app_;
 };
 
 }  // namespace abcm::cli

@@ -5,6 +5,7 @@
 #include <abcm/io.hpp>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,15 +15,19 @@
 
 namespace {
 
-const char* kConvertUsage =
-    "usage: abcm convert IN OUT [--encoding ascii|binary|binary_compressed]\n"
-    "                    [--intrinsics fx,fy,cx,cy] [--color C.png] [--depth-unit M]\n"
+const char* kConvertFooter =
     "  IN   a .pcd or .ply cloud/mesh, or a 16-bit depth .png (needs --intrinsics)\n"
     "  OUT  a .pcd (organized when IN is organized; --encoding, default binary) or a .ply\n"
     "       (valid points with colour, or the mesh; --encoding ascii|binary)\n"
-    "  --color C.png  colour registered with the depth image (same size)\n"
-    "  --depth-unit M metres per depth count (default 0.001)\n"
     "Prints what was read and written.\n";
+
+/// What `abcm convert`'s options write to.
+struct ConvertState {
+  std::vector<std::string> files;
+  std::string encoding = "binary", color;
+  std::vector<double> intrinsics;
+  double unit = 0.001;
+};
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -54,22 +59,19 @@ abcm::io::PointCloudf cloud_from_depth(const std::string& path, const std::vecto
   return c;
 }
 
-int run_convert(const std::vector<std::string>& args) {
-  std::vector<std::string> files;
-  std::string encoding = "binary", color;
-  std::vector<double> intrinsics;
-  double unit = 0.001;
-  abcm::cli::ArgParser parser("abcm convert", kConvertUsage);
-  parser.value("--encoding", encoding).value("--color", color);
-  parser.value("--depth-unit", unit).value("--intrinsics", intrinsics).positional(files);
-  if (!parser.parse(args)) return 0;
+int run_convert(ConvertState& state, const abcm::cli::Options& parser) {
+  const std::vector<std::string>& files = state.files;
+  const std::string &encoding = state.encoding, &color = state.color;
+  const std::vector<double>& intrinsics = state.intrinsics;
+  const double unit = state.unit;
   abcm::cli::require(unit > 0, "--depth-unit must be positive");
   abcm::cli::require(!parser.given("--intrinsics") ||
                          (intrinsics.size() == 4 && intrinsics[0] > 0 && intrinsics[1] > 0),
                      "--intrinsics needs fx,fy,cx,cy with positive focal lengths");
   abcm::cli::require_one_of("--encoding", encoding, {"ascii", "binary", "binary_compressed"});
   if (files.size() != 2) {
-    std::fprintf(stderr, "%s", kConvertUsage);
+    std::fprintf(stderr, "abcm convert: IN and OUT are needed\n%s",
+                 parser.app().help("abcm").c_str());
     return 2;
   }
   const std::string& in = files[0];
@@ -138,8 +140,21 @@ int run_convert(const std::vector<std::string>& args) {
   return 0;
 }
 
+abcm::cli::RunFn setup_convert(CLI::App& app) {
+  auto state = std::make_shared<ConvertState>();
+  app.footer(kConvertFooter);
+  abcm::cli::Options p(app);
+  p.positional("FILES", state->files, "IN OUT (below)");
+  p.value("--encoding", state->encoding,
+          "ascii | binary | binary_compressed (PCD); ascii | binary (PLY)");
+  p.value("--intrinsics", state->intrinsics, "fx,fy,cx,cy of a depth PNG (pixels)");
+  p.value("--color", state->color, "colour PNG registered with the depth image (same size)");
+  p.value("--depth-unit", state->unit, "metres per depth count");
+  return [state, p] { return run_convert(*state, p); };
+}
+
 const abcm::cli::Registration kConvert(
     "convert", "convert clouds and meshes between PCD encodings and PLY; depth PNG to a cloud",
-    run_convert);
+    setup_convert);
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <abcm/io/svg.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,15 +68,19 @@ void draw_openings(
   svg.save(path);
 }
 
-int run_demo(const std::vector<std::string>& args) {
+/// What `abcm demo`'s options write to.
+struct DemoState {
   std::string out_dir = ".";
   abcm::cli::TrackOptions opt;
-  opt.category = "pants";
-  opt.scenario = "lift";
-  abcm::cli::ArgParser parser("abcm demo",
-                              "usage: abcm demo [--out DIR] [--frames N] [--seed S]\n");
-  parser.value("--out", out_dir).value("--frames", opt.frames).value("--seed", opt.seed);
-  if (!parser.parse(args)) return 0;
+  DemoState() {
+    opt.category = "pants";
+    opt.scenario = "lift";
+  }
+};
+
+int run_demo(DemoState& state) {
+  const std::string& out_dir = state.out_dir;
+  abcm::cli::TrackOptions& opt = state.opt;
   abcm::cli::require(opt.frames >= 1, "--frames must be >= 1");
   try {
     std::filesystem::create_directories(out_dir);
@@ -146,8 +151,17 @@ int run_demo(const std::vector<std::string>& args) {
   }
 }
 
+abcm::cli::RunFn setup_demo(CLI::App& app) {
+  auto state = std::make_shared<DemoState>();
+  abcm::cli::Options p(app);
+  p.value("--out", state->out_dir, "folder for metrics.json and the figures (created)");
+  p.value("--frames", state->opt.frames, "frames tracked after frame 0");
+  p.value("--seed", state->opt.seed, "scenario seed");
+  return [state] { return run_demo(*state); };
+}
+
 const abcm::cli::Registration reg("demo",
                                   "track pants through the simulated lift (pictures in --out)",
-                                  run_demo);
+                                  setup_demo);
 
 }  // namespace

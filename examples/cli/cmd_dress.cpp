@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -43,19 +44,13 @@ struct DressOptions {
   bool render_robot = false;
 };
 
-const char* kDressUsage =
-    "usage: abcm dress [--seed S] [--trials N] [--trial K] [--garment pants|shorts|leg_warmer]\n"
-    "                  [--size child|adult] [--perception tracked|oracle] [--slip|--no-slip]\n"
-    "                  [--rod-radius M] [--max-time T] [--lift-roll RAD] [--render-robot]\n"
-    "                  [--verbose] [--out DIR]\n"
+const char* kDressFooter =
     "  Closed-loop dressing in the simulation: the robot grasps, lifts, watches S and slides\n"
     "  a rod through the garment; the ground truth judges each trial. Trial i uses seed S+i;\n"
     "  with N > 1 the size (unless --size), cloth stiffness and slip time are random and\n"
     "  every other trial slips (unless --slip/--no-slip). Writes DIR/trials.json, and for the\n"
     "  first trial DIR/dress.svg (S over time with the phases, Fig. 8) and\n"
-    "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n"
-    "  --trial K: run only trial K of the N (to reproduce one row of the table).\n"
-    "  --lift-roll: how far the wrist rolls the grasped rim over during the lift (0: level).\n";
+    "  DIR/dress_views.svg (top and side views at grasp, lift, insert, done; Fig. 7).\n";
 
 abcm::cli::DressTrialOptions trial_options(const DressOptions& opt, int i) {
   abcm::cli::DressTrialOptions t;
@@ -212,24 +207,7 @@ abcm::io::Json trial_json(const abcm::cli::DressTrialOptions& t,
   return j;
 }
 
-int run_dress(const std::vector<std::string>& args) {
-  DressOptions opt;
-  abcm::cli::ArgParser parser("abcm dress", kDressUsage);
-  parser.value("--seed", opt.seed)
-      .value("--trials", opt.trials)
-      .value("--trial", opt.only)
-      .value("--garment", opt.garment)
-      .value("--size", opt.size)
-      .value("--perception", opt.perception)
-      .value("--rod-radius", opt.rod_radius)
-      .value("--max-time", opt.max_time)
-      .value("--lift-roll", opt.lift_roll)
-      .value("--out", opt.out_dir);
-  parser.flag("--slip", opt.slip, 1)
-      .flag("--no-slip", opt.slip, 0)
-      .flag("--verbose", opt.verbose, true)
-      .flag("--render-robot", opt.render_robot, true);
-  if (!parser.parse(args)) return 0;
+int run_dress(DressOptions& opt) {
   abcm::cli::require(opt.trials >= 1, "--trials must be >= 1");
   abcm::cli::require(opt.only >= 0 && opt.only <= opt.trials, "--trial must be in 1..--trials");
   abcm::cli::require_one_of("--perception", opt.perception, {"tracked", "oracle"});
@@ -281,9 +259,34 @@ int run_dress(const std::vector<std::string>& args) {
   return successes == run ? 0 : 1;
 }
 
+abcm::cli::RunFn setup_dress(CLI::App& app) {
+  auto opt = std::make_shared<DressOptions>();
+  app.footer(kDressFooter);
+  abcm::cli::Options p(app);
+  p.value("--seed", opt->seed, "seed of trial 0 (trial i: S + i)");
+  p.value("--trials", opt->trials, "number of trials");
+  p.value("--trial", opt->only,
+          "run only trial K of the N (to reproduce one row of the table; 0: all)");
+  p.value("--garment", opt->garment, "pants | shorts | leg_warmer");
+  p.value("--size", opt->size, "child | adult (default: child for one trial, random for several)");
+  p.value("--perception", opt->perception,
+          "tracked: the tracker watches S; oracle: the ground truth");
+  p.value("--rod-radius", opt->rod_radius, "radius of the rod in m");
+  p.value("--max-time", opt->max_time, "simulated seconds per trial at most");
+  p.value("--lift-roll", opt->lift_roll,
+          "how far the wrist rolls the grasped rim over during the lift (rad; 0: level)");
+  p.value("--out", opt->out_dir, "folder for trials.json and the figures (created)");
+  p.flag("--slip", opt->slip, 1, "every trial's grasp slips");
+  p.flag("--no-slip", opt->slip, 0, "no trial's grasp slips");
+  p.flag("--verbose", opt->verbose, true, "a line per frame on stdout");
+  p.flag("--render-robot", opt->render_robot, true,
+         "render the gripper and the rod into the camera images (masked for the tracker)");
+  return [opt] { return run_dress(*opt); };
+}
+
 const abcm::cli::Registration reg("dress",
                                   "closed-loop dressing trials judged by the ground truth "
                                   "(Sec. VIII-C)",
-                                  run_dress);
+                                  setup_dress);
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,23 +20,24 @@ namespace {
 
 using abcm::Index;
 
-const char* kEvaluateUsage =
-    "usage: abcm evaluate-init [--scenes-per-category N] [--seed S] [--out table.json]\n"
-    "                          [--segmentation auto|colour-models] [--adult-view F]\n"
-    "                          [--tolerance M] [--linearity X] [--candidate-ratio R]\n"
-    "                          [--debug-dir DIR] [--colour-only]\n"
+const char* kEvaluateFooter =
     "  Runs the initialisation (Sec. VI) on N random simulated flat scenes per category\n"
-    "  (default 10; sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
-    "  S + 1000 * category + scene (default S = 5000), and prints Table I (opening position,\n"
+    "  (sizes child/adult and backgrounds black/multicolor alternate), seeds\n"
+    "  S + 1000 * category + scene, and prints Table I (opening position,\n"
     "  length and orientation errors against the true segments, image pixels and millimetres\n"
     "  on the table, per background) and the confusion matrix. Child garments are seen by the\n"
     "  default simulated Kinect (0.9 m above the table), adult ones from F times as far\n"
-    "  (default 1.25) so that they fit in the image. --tolerance: Douglas-Peucker tolerance on\n"
-    "  the table (m, default 0.006); --linearity, --candidate-ratio: OpeningSearchSettings.\n"
-    "  --debug-dir: the debug overlay (as abcm init --debug-image) of every misclassified\n"
-    "  scene and every scene with an opening more than 50 mm off, as DIR/<scene>.png.\n"
-    "  --colour-only: without the depth image (colour segmentation, matching in pixels; the\n"
-    "  errors are still measured on the table through the true camera pose).\n";
+    "  (--adult-view) so that they fit in the image.\n";
+
+/// What `abcm evaluate-init`'s options write to.
+struct EvaluateState {
+  int per_category = 10;
+  std::uint64_t seed = 5000;
+  std::string out_path, method = "auto", debug_dir;
+  bool colour_only = false;
+  double adult_eye = 1.25;
+  abcm::init::RgbdInitSettings settings;
+};
 
 /// Table I errors of one background condition.
 struct Condition {
@@ -75,21 +77,14 @@ abcm::io::Json stats_json(const Condition& c) {
   return o;
 }
 
-int run_evaluate_init(const std::vector<std::string>& args) {
-  int per_category = 10;
-  std::uint64_t seed = 5000;
-  std::string out_path, method = "auto", debug_dir;
-  bool colour_only = false;
-  double adult_eye = 1.25;
-  abcm::init::RgbdInitSettings settings;
-  abcm::cli::ArgParser parser("abcm evaluate-init", kEvaluateUsage);
-  parser.value("--scenes-per-category", per_category).value("--seed", seed);
-  parser.value("--out", out_path).value("--segmentation", method).value("--adult-view", adult_eye);
-  parser.value("--debug-dir", debug_dir).flag("--colour-only", colour_only, true);
-  parser.value("--tolerance", settings.tolerance_metric)
-      .value("--linearity", settings.linearity_metric)
-      .value("--candidate-ratio", settings.openings.candidate_ratio);
-  if (!parser.parse(args)) return 0;
+int run_evaluate_init(EvaluateState& state) {
+  const int per_category = state.per_category;
+  const std::uint64_t seed = state.seed;
+  const std::string &out_path = state.out_path, &method = state.method;
+  const std::string& debug_dir = state.debug_dir;
+  const bool colour_only = state.colour_only;
+  const double adult_eye = state.adult_eye;
+  abcm::init::RgbdInitSettings& settings = state.settings;
   if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
   if (method == "colour-models")
     settings.method = abcm::init::SegmentationMethod::ColourModels;
@@ -297,8 +292,32 @@ int run_evaluate_init(const std::vector<std::string>& args) {
   return 0;
 }
 
+abcm::cli::RunFn setup_evaluate_init(CLI::App& app) {
+  auto state = std::make_shared<EvaluateState>();
+  app.footer(kEvaluateFooter);
+  abcm::cli::Options p(app);
+  p.value("--scenes-per-category", state->per_category, "N: scenes per garment category");
+  p.value("--seed", state->seed, "S: the seeds are S + 1000 * category + scene");
+  p.value("--out", state->out_path, "table.json: Table I and the confusion matrix");
+  p.value("--segmentation", state->method, "auto | colour-models");
+  p.value("--adult-view", state->adult_eye,
+          "F: adult garments are seen from F times the child camera distance");
+  p.value("--tolerance", state->settings.tolerance_metric,
+          "Douglas-Peucker tolerance on the table (m)");
+  p.value("--linearity", state->settings.linearity_metric, "OpeningSearchSettings linearity");
+  p.value("--candidate-ratio", state->settings.openings.candidate_ratio,
+          "OpeningSearchSettings candidate ratio");
+  p.value("--debug-dir", state->debug_dir,
+          "the debug overlay (as abcm init --debug-image) of every misclassified scene and "
+          "every scene with an opening more than 50 mm off, as DIR/<scene>.png");
+  p.flag("--colour-only", state->colour_only, true,
+         "without the depth image (colour segmentation, matching in pixels; the errors are "
+         "still measured on the table through the true camera pose)");
+  return [state] { return run_evaluate_init(*state); };
+}
+
 const abcm::cli::Registration reg("evaluate-init",
                                   "Table I and the confusion matrix on random simulated scenes",
-                                  run_evaluate_init);
+                                  setup_evaluate_init);
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <abcm/sim/template_io.hpp>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,25 +23,27 @@ namespace {
 
 using abcm::Index;
 
-const char* kInitUsage =
-    "usage: abcm init --color C.png [--depth D.png --intrinsics fx,fy,cx,cy]\n"
-    "                 [--size child|adult|all] [--out result.json] [--debug-image overlay.png]\n"
+const char* kInitFooter =
     "  Classifies the garment and finds its openings (Sec. VI). The depth image must be\n"
     "  registered to the colour image (16-bit millimetres, 0 = missing). --debug-image\n"
     "  writes the image with the segmented region (green), the polygon (yellow), the best\n"
     "  template overlaid (cyan), the openings (red, b_0 magenta) and the skeleton (white).\n";
 
+/// What `abcm init`'s options write to.
+struct InitState {
+  std::string color_path, depth_path, out_path, debug_path, size = "all";
+  std::vector<double> K;
+};
+
 abcm::io::Json point_json(const Eigen::Vector2d& p) {
   return abcm::io::Json::array({p.x(), p.y()});
 }
 
-int run_init(const std::vector<std::string>& args) {
-  std::string color_path, depth_path, out_path, debug_path, size = "all";
-  std::vector<double> K;
-  abcm::cli::ArgParser parser("abcm init", kInitUsage);
-  parser.value("--color", color_path).value("--depth", depth_path).value("--intrinsics", K);
-  parser.value("--size", size).value("--out", out_path).value("--debug-image", debug_path);
-  if (!parser.parse(args)) return 0;
+int run_init(const InitState& state) {
+  const std::string &color_path = state.color_path, &depth_path = state.depth_path;
+  const std::string &out_path = state.out_path, &debug_path = state.debug_path;
+  const std::string& size = state.size;
+  const std::vector<double>& K = state.K;
   abcm::cli::require(!color_path.empty(), "--color is required");
   abcm::cli::require(depth_path.empty() || (K.size() == 4 && K[0] > 0 && K[1] > 0),
                      "--depth needs --intrinsics fx,fy,cx,cy with positive focal lengths");
@@ -142,7 +145,20 @@ int run_init(const std::vector<std::string>& args) {
   return 0;
 }
 
+abcm::cli::RunFn setup_init(CLI::App& app) {
+  auto state = std::make_shared<InitState>();
+  app.footer(kInitFooter);
+  abcm::cli::Options p(app);
+  p.value("--color", state->color_path, "colour PNG of the garment on the table (required)");
+  p.value("--depth", state->depth_path, "registered 16-bit depth PNG (needs --intrinsics)");
+  p.value("--intrinsics", state->K, "fx,fy,cx,cy of the depth camera (pixels)");
+  p.value("--size", state->size, "child | adult | all: the template sizes tried");
+  p.value("--out", state->out_path, "result.json: category, openings, skeleton");
+  p.value("--debug-image", state->debug_path, "overlay PNG (below)");
+  return [state] { return run_init(*state); };
+}
+
 const abcm::cli::Registration reg("init", "initialise a garment model from an image (Sec. VI)",
-                                  run_init);
+                                  setup_init);
 
 }  // namespace

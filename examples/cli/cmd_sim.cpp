@@ -22,32 +22,27 @@
 
 namespace {
 
-const std::string kSimUsage =
-    std::string(
-        "usage: abcm sim --garment CATEGORY --scenario NAME --out DIR and/or --rosbag FILE "
-        "[options]\n") +
-    abcm::cli::world_options_usage() +
-    "  --out DIR     output folder (created)\n"
-    "  --rosbag FILE ROS1 bag of the frames: organized PointCloud2, CameraInfo, hand mask,\n"
-    "                true loops (MarkerArray), camera and hand tf (docs/ros.md)\n"
-    "  --frames N    number of frames, frame 0 included (default 90)\n"
-    "  --pcd         ascii | binary | binary_compressed (default binary)\n"
+const char* kSimFooter =
     "writes DIR/camera.json, DIR/ground_truth.json, "
     "DIR/frame_NNNN/{color.png,depth.png,cloud.pcd,mask.png}\n"
     "(mask.png: 255 where the hand or an arm is, the tracker's foreign mask)\n";
 
-int run_sim(const std::vector<std::string>& args) {
+/// What `abcm sim`'s options write to.
+struct SimState {
   abcm::cli::TrackOptions opt;
-  opt.category.clear();
-  opt.scenario.clear();
   std::string out, rosbag, pcd = "binary";
   int frames = 90;
+  SimState() {
+    opt.category.clear();
+    opt.scenario.clear();
+  }
+};
+
+int run_sim(SimState& state) {
+  abcm::cli::TrackOptions& opt = state.opt;
+  const std::string &out = state.out, &rosbag = state.rosbag, &pcd = state.pcd;
+  const int frames = state.frames;
   try {
-    abcm::cli::ArgParser parser("abcm sim", kSimUsage);
-    abcm::cli::declare_world_options(parser, opt);
-    parser.value("--out", out).value("--frames", frames).value("--pcd", pcd);
-    parser.value("--rosbag", rosbag);
-    if (!parser.parse(args)) return 0;
     if (opt.category.empty() || opt.scenario.empty() || (out.empty() && rosbag.empty()))
       throw abcm::cli::UsageError("--garment, --scenario and --out or --rosbag are required");
 #if !ABCM_CLI_ROSBAG
@@ -104,13 +99,25 @@ int run_sim(const std::vector<std::string>& args) {
     throw;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abcm sim: %s\n", e.what());
-    if (opt.category.empty() || opt.scenario.empty() || (out.empty() && rosbag.empty()))
-      std::fputs(kSimUsage.c_str(), stdout);
     return abcm::cli::exit_code(e);
   }
 }
 
+abcm::cli::RunFn setup_sim(CLI::App& app) {
+  auto state = std::make_shared<SimState>();
+  app.footer(kSimFooter);
+  abcm::cli::Options p(app);
+  abcm::cli::declare_world_options(p, state->opt);
+  p.value("--out", state->out, "output folder (created)");
+  p.value("--rosbag", state->rosbag,
+          "ROS1 bag of the frames: organized PointCloud2, CameraInfo, hand mask, true loops "
+          "(MarkerArray), camera and hand tf (docs/ros.md)");
+  p.value("--frames", state->frames, "number of frames, frame 0 included");
+  p.value("--pcd", state->pcd, "ascii | binary | binary_compressed");
+  return [state] { return run_sim(*state); };
+}
+
 const abcm::cli::Registration reg("sim", "simulate a garment scenario: RGB-D frames + ground truth",
-                                  run_sim);
+                                  setup_sim);
 
 }  // namespace

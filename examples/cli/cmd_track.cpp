@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,29 +14,17 @@
 #include "command.hpp"
 #include "track_recording.hpp"
 #include "track_session.hpp"
+#include "tracker_options.hpp"
 #include "world_options.hpp"
 
 namespace {
 
-const std::string kUsage =
-    std::string(
-        "usage: abcm track --garment CATEGORY --scenario NAME [world options] [--frames N]\n"
-        "                  [--occlusion FRACTION] [--config CONFIG] [--points N]\n"
-        "                  [--cameras overhead,oblique] [--grasp known|unknown]\n"
-        "                  [--grasp-carry METRES] [--out metrics.json]\n"
-        "       abcm track --clouds DIR --model MODEL [--camera-json camera.json]\n"
-        "                  [--truth DIR|ground_truth.json] [--no-masks] [--config CONFIG]\n"
-        "                  [--points N] [--out result.json]\n"
-        "world options (the same as abcm sim's: the same options simulate the same world):\n") +
-    abcm::cli::world_options_usage() +
-    "--frames N: frames tracked after frame 0 (default 120). CONFIG: constrained (default),\n"
-    "  unconstrained, no-entanglement, stretch, stretch-no-entanglement. --occlusion f: in\n"
-    "  every 10 frames the first 10 f put an occluder in front of the entry opening.\n"
-    "--cameras a,b: several simulated Kinects at once (instead of --camera), their edges\n"
-    "  fused by the tracker. --grasp known: the tracker is given the hand's pose (a robot's\n"
-    "  forward kinematics) and holds the model at the grasp; unknown (default): a human\n"
-    "  hand. --grasp-carry L: with a known grasp, the model's cloth near the fingers moves\n"
-    "  with them, weighted exp(-d^2 / 2 L^2) (default 0: off).\n"
+const char* kFooter =
+    "abcm track --garment CATEGORY --scenario NAME [world options] ...: a simulated scenario,\n"
+    "  initialised from and measured against its ground truth (--out metrics.json).\n"
+    "abcm track --clouds DIR --model MODEL ...: a recording (--out result.json).\n"
+    "--config CONFIG: constrained (default), unconstrained, no-entanglement, stretch,\n"
+    "  stretch-no-entanglement.\n"
     "--clouds DIR: DIR/frame_NNNN/cloud.pcd (abcm sim, hand mask frame_NNNN/mask.png) or\n"
     "  DIR/*.pcd (mask NAME_mask.png). Camera intrinsics, pose and table plane from\n"
     "  --camera-json or DIR/camera.json; without one the table plane is estimated from the\n"
@@ -44,7 +33,10 @@ const std::string kUsage =
     "  optional \"frame\": \"camera\" (default) | \"table\", \"intrinsics\": {fx,fy,cx,cy}},\n"
     "  metres; or the output of abcm init --depth ... --out (camera frame); or an abcm sim\n"
     "  ground_truth.json (its frame 0, table frame; tracking starts at frame 1).\n"
-    "  --truth: boundary error, S error, lost and the open decision against the ground truth.\n";
+    "--config-file FILE: these options from an INI or TOML file, one `key = value` a line,\n"
+    "  the key an option without its dashes (frames = 60, tracker-range = 0.03, no-noise =\n"
+    "  true), outside any section or under [track]; the command line wins\n"
+    "  (docs/user-guide.md, \"Settings files\").\n";
 
 /// Prints the summary of a run: overall, then per opening (item 6 of issue 11).
 void print_summary(const abcm::cli::TrackSummary& summary, const std::vector<std::string>& names,
@@ -119,23 +111,22 @@ int track_clouds(const abcm::cli::RecordingOptions& ro, const std::string& out) 
   return 0;
 }
 
-int run_track(const std::vector<std::string>& args) {
+/// What `abcm track`'s options write to (alive from the declaration to the run).
+struct TrackState {
   abcm::cli::TrackOptions opt;
   abcm::cli::RecordingOptions ro;
   std::string out;
-  abcm::cli::ArgParser parser("abcm track", kUsage);
-  abcm::cli::declare_world_options(parser, opt);
-  parser.value("--frames", opt.frames).value("--occlusion", opt.occlusion);
-  parser.value("--config", opt.config).value("--points", opt.points);
-  parser.value("--out", out).value("--clouds", ro.clouds).value("--model", ro.model);
-  parser.value("--camera-json", ro.camera).value("--truth", ro.truth);
-  parser.flag("--no-masks", ro.use_masks, false);
-  parser.value("--cameras", opt.cameras).value("--grasp", opt.grasp);
-  parser.value("--grasp-carry", opt.grasp_settings.carry_length);
-  if (!parser.parse(args)) return 0;
+  abcm::cli::TrackerEdits edits;  ///< --tracker-* options given
+};
+
+int run_track(TrackState& state, const abcm::cli::Options& parser) {
+  abcm::cli::TrackOptions& opt = state.opt;
+  abcm::cli::RecordingOptions& ro = state.ro;
+  const std::string& out = state.out;
   try {
     abcm::cli::require(opt.points >= 3, "--points >= 3");
     abcm::cli::garment_parameters(opt.config);  // validates --config early
+    opt.tune = ro.tune = abcm::cli::tracker_tune(state.edits);
     if (!ro.clouds.empty() || !ro.model.empty()) {
       abcm::cli::require(!ro.clouds.empty() && !ro.model.empty(),
                          "--clouds and --model go together");
@@ -176,8 +167,41 @@ int run_track(const std::vector<std::string>& args) {
   }
 }
 
+abcm::cli::RunFn setup_track(CLI::App& app) {
+  auto state = std::make_shared<TrackState>();
+  abcm::cli::TrackOptions& opt = state->opt;
+  abcm::cli::RecordingOptions& ro = state->ro;
+  app.footer(kFooter);
+  app.fallthrough();  // --config-file FILE is read by the main app (settings_file.hpp)
+  abcm::cli::Options p(app);
+  abcm::cli::declare_world_options(p, opt);
+  p.value("--frames", opt.frames, "frames tracked after frame 0");
+  p.value("--occlusion", opt.occlusion,
+          "in every 10 frames the first 10 f put an occluder in front of the entry opening");
+  p.value("--config", opt.config, "the garment model's configuration (below)");
+  p.value("--points", opt.points, "points per opening");
+  p.value("--cameras", opt.cameras,
+          "several simulated Kinects at once, e.g. overhead,oblique (instead of --camera), "
+          "their edges fused by the tracker");
+  p.value("--grasp", opt.grasp,
+          "known: the tracker is given the hand's pose (a robot's forward kinematics) and "
+          "holds the model at the grasp; unknown: a human hand");
+  p.value("--grasp-carry", opt.grasp_settings.carry_length,
+          "with a known grasp, the cloth near the fingers moves with them, weighted "
+          "exp(-d^2 / 2 L^2) (m; 0: off)");
+  p.value("--out", state->out, "metrics.json (simulated) or result.json (recording)");
+  p.value("--clouds", ro.clouds, "a recording: folder of organized PCD clouds (below)");
+  p.value("--model", ro.model, "a recording: the model to start from (below)");
+  p.value("--camera-json", ro.camera, "a recording: camera.json (default DIR/camera.json)");
+  p.value("--truth", ro.truth,
+          "a recording: ground truth (folder or ground_truth.json) to measure against");
+  p.flag("--no-masks", ro.use_masks, false, "a recording: ignore its hand masks");
+  abcm::cli::declare_tracker_options(p, state->edits);
+  return [state, p] { return run_track(*state, p); };
+}
+
 const abcm::cli::Registration reg("track",
                                   "track a garment's openings (simulated scenario or PCD files)",
-                                  run_track);
+                                  setup_track);
 
 }  // namespace

@@ -11,29 +11,26 @@
 
 namespace abcm::cli {
 
-/// The usage lines of declare_world_options().
-inline const char* world_options_usage() {
-  return "  --garment     leg_warmer | pants | shorts | skirt | t_shirt | sweater | cap\n"
-         "  --scenario    flat | lift | cap | dress\n"
-         "  --seed S      random seed                       (default 1)\n"
-         "  --size        child | adult                     (default child)\n"
-         "  --camera      overhead | oblique                (default overhead)\n"
-         "  --background  black | multicolor                (default black)\n"
-         "  --resolution M  mesh edge length in m           (default 0.02)\n"
-         "  --no-noise    exact depth and colour\n"
-         "  --hand, --no-hand  render the manipulating hand and arm or not\n"
-         "  --slip        dress: the grasp lets go (at --slip-frame, default 75)\n"
-         "  --crossing-arm  an extra arm crosses the view\n";
-}
-
-/// @brief Declares the world options (world_options_usage()) on `p`, stored in `opt`.
-inline void declare_world_options(ArgParser& p, TrackOptions& opt) {
-  p.value("--garment", opt.category).value("--scenario", opt.scenario).value("--seed", opt.seed);
-  p.value("--size", opt.size).value("--camera", opt.camera).value("--background", opt.background);
-  p.value("--resolution", opt.resolution).flag("--no-noise", opt.noise, false);
-  p.flag("--hand", opt.show_hand, true).flag("--no-hand", opt.show_hand, false);
-  p.flag("--slip", opt.slip, true).value("--slip-frame", opt.slip_frame);
-  p.flag("--crossing-arm", opt.crossing_arm, true);
+/// @brief Declares the world options on `p`, stored in `opt` (checked by check_world_options()).
+inline void declare_world_options(Options& p, TrackOptions& opt) {
+  p.value("--garment", opt.category,
+          "leg_warmer | pants | shorts | skirt | t_shirt | sweater | cap (required)");
+  p.value("--scenario", opt.scenario, "flat | lift | cap | dress (required)");
+  p.value("--seed", opt.seed, "random seed");
+  p.value("--size", opt.size, "child | adult");
+  p.value("--camera", opt.camera, "overhead | oblique");
+  p.value("--background", opt.background, "black | multicolor");
+  p.value("--resolution", opt.resolution, "mesh edge length in m");
+  p.flag("--no-noise", opt.noise, false, "exact depth and colour");
+  p.flag("--hand", opt.show_hand, true, "render the manipulating hand and arm");
+  p.flag("--no-hand", opt.show_hand, false, "do not render the hand and arm");
+  p.flag("--slip", opt.slip, true, "dress: the grasp lets go (at --slip-frame)");
+  p.value("--slip-frame", opt.slip_frame, "dress with --slip: the frame the grasp lets go");
+  p.flag("--crossing-arm", opt.crossing_arm, true, "an extra arm crosses the view");
+  for (const char* name :
+       {"--garment", "--scenario", "--seed", "--size", "--camera", "--background", "--resolution",
+        "--no-noise", "--hand", "--no-hand", "--slip", "--slip-frame", "--crossing-arm"})
+    p.app().get_option(name)->group("World (the same options as abcm sim/track: the same world)");
 }
 
 /// @brief Checks the world options (size, camera, background, resolution).

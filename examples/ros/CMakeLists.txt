@@ -10,7 +10,7 @@ target_link_libraries(abcm_tracker_node PRIVATE ${_node_libs})
 abcm_set_warnings(abcm_tracker_node)
 # plays a bag of `abcm sim --rosbag` to the node and checks its openings (the loopback test)
 add_executable(abcm_bag_check abcm_bag_check.cpp)
-target_link_libraries(abcm_bag_check PRIVATE ${_node_libs})
+target_link_libraries(abcm_bag_check PRIVATE ${_node_libs} CLI11::CLI11)
 abcm_set_warnings(abcm_bag_check)
 configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
 configure_file(launch/abcm_tracker.launch ${CMAKE_CURRENT_BINARY_DIR}/launch/abcm_tracker.launch

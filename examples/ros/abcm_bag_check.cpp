@@ -36,21 +36,6 @@
 
 namespace {
 
-const char* const kUsage =
-    "usage: abcm_bag_check --bag FILE [--node NAME] [--skip N] [--mask] [--rate HZ]\n"
-    "                      [--reference metrics.json] [--tolerance-mm T] [--timeout S]\n"
-    "                      [--out result.json]\n"
-    "  --bag FILE        a bag of abcm sim --rosbag (topics of docs/ros.md)\n"
-    "  --node NAME       the node whose ~openings are checked (default /abcm_tracker)\n"
-    "  --skip N          the first N frames are not tracked by the node (default 1: the\n"
-    "                    model is the bag's frame 0, as abcm sim's ground_truth.json)\n"
-    "  --mask            wait for the node's subscription to the mask too\n"
-    "  --rate HZ         play at HZ instead of lockstep (0, default: lockstep)\n"
-    "  --reference FILE  abcm track --out metrics.json of the same scenario and frames:\n"
-    "                    the mean boundary error must agree within --tolerance-mm (default 0.1)\n"
-    "  --timeout S       for the master, the node and each frame's openings (default 20)\n"
-    "  --out FILE        per-frame errors and the summary as JSON\n";
-
 using Clock = std::chrono::steady_clock;
 
 /// The stamp of a node output: its markers' (all alike) or its header's.
@@ -107,16 +92,38 @@ bool wait_until(double timeout, const std::function<bool()>& ok) {
   return true;
 }
 
-int run(const std::vector<std::string>& args) {
+/// The options of abcm_bag_check.
+struct BagCheckOptions {
   std::string bag_path, node = "/abcm_tracker", reference_path, out;
   int skip = 1;
   bool mask = false;
   double rate = 0, tolerance = 0.1, timeout = 20;
-  abcm::cli::ArgParser parser("abcm_bag_check", kUsage);
-  parser.value("--bag", bag_path).value("--node", node).value("--skip", skip);
-  parser.flag("--mask", mask, true).value("--rate", rate).value("--reference", reference_path);
-  parser.value("--tolerance-mm", tolerance).value("--timeout", timeout).value("--out", out);
-  if (!parser.parse(args)) return 0;
+};
+
+/// Declares the options on `app`.
+void declare_options(CLI::App& app, BagCheckOptions& o) {
+  abcm::cli::Options p(app);
+  p.value("--bag", o.bag_path, "a bag of abcm sim --rosbag (topics of docs/ros.md; required)");
+  p.value("--node", o.node, "the node whose ~openings are checked");
+  p.value("--skip", o.skip,
+          "the first N frames are not tracked by the node (1: the model is the bag's frame 0, "
+          "as abcm sim's ground_truth.json)");
+  p.flag("--mask", o.mask, true, "wait for the node's subscription to the mask too");
+  p.value("--rate", o.rate, "play at HZ instead of lockstep (0: lockstep)");
+  p.value("--reference", o.reference_path,
+          "abcm track --out metrics.json of the same scenario and frames: the mean boundary "
+          "error must agree within --tolerance-mm");
+  p.value("--tolerance-mm", o.tolerance, "tolerance of the comparison with --reference (mm)");
+  p.value("--timeout", o.timeout, "for the master, the node and each frame's openings (s)");
+  p.value("--out", o.out, "per-frame errors and the summary as JSON");
+}
+
+int run(const BagCheckOptions& o) {
+  const std::string &bag_path = o.bag_path, &node = o.node, &reference_path = o.reference_path;
+  const std::string& out = o.out;
+  const int skip = o.skip;
+  const bool mask = o.mask;
+  const double rate = o.rate, tolerance = o.tolerance, timeout = o.timeout;
   abcm::cli::require(!bag_path.empty(), "--bag is required");
   abcm::cli::require(skip >= 0 && rate >= 0 && tolerance >= 0 && timeout > 0,
                      "--skip, --rate, --tolerance-mm >= 0, --timeout > 0");
@@ -307,11 +314,24 @@ int run(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "abcm_bag_check", ros::init_options::AnonymousName);
-  std::vector<std::string> args(argv + 1, argv + argc);
+  CLI::App app(
+      "Plays an abcm sim --rosbag bag through a running abcm_tracker_node and checks "
+      "its openings against the bag's ground truth.",
+      "abcm_bag_check");
+  app.get_formatter()->label("Usage", "usage");
+  BagCheckOptions options;
+  declare_options(app, options);
   try {
-    return run(args);
+    app.parse(argc, argv);
+    return run(options);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "abcm_bag_check: %s\n%s", e.what(), app.help().c_str());
+    return 2;
   } catch (const abcm::cli::UsageError& e) {
-    std::fprintf(stderr, "abcm_bag_check: %s\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "abcm_bag_check: %s\n%s", e.what(), app.help().c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abcm_bag_check: %s\n", e.what());

@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -150,20 +151,28 @@ inline PngPalette png_palette(PngCodec& codec) {
   return p;
 }
 
-/// @brief Reads a PNG's header with libpng and checks it against `limits` before anything
-/// image-sized is allocated. @throws IoError naming source.
+/// @brief Checks a PNG's size against `limits` and reads its header with libpng, before
+/// anything image-sized is allocated. @throws IoError naming source.
 inline PngInfo png_open(PngCodec& codec, const std::uint8_t* data, std::size_t size,
                         const std::string& source, const ReadLimits& limits) {
   if (size < 8 || png_sig_cmp(data, 0, 8) != 0)
     throw IoError(source, "not a PNG file (bad signature)");
+  // The size, from the IHDR chunk that must come first (libpng checks the rest of it), against
+  // the pixel limit before libpng reads on: a file cut after its header already fails here.
+  const auto be32 = [&](std::size_t at) {
+    return std::uint64_t(data[at]) << 24 | std::uint64_t(data[at + 1]) << 16 |
+           std::uint64_t(data[at + 2]) << 8 | std::uint64_t(data[at + 3]);
+  };
+  if (size >= 24 && be32(8) == 13 && std::memcmp(data + 12, "IHDR", 4) == 0) {
+    const std::uint64_t w = be32(16), h = be32(20);
+    check_limit(source,
+                "PNG image of " + std::to_string(w) + " x " + std::to_string(h) + ": pixels", w * h,
+                limits.max_pixels, "max_pixels");
+  }
   const png_alloc_size_t max_chunk =
       png_alloc_size_t(std::min<std::uint64_t>(limits.max_bytes, PNG_SIZE_MAX));
   PngInfo h;
   if (!png_read_header(codec, data, size, max_chunk, &h)) codec.fail(source);
-  check_limit(
-      source,
-      "PNG image of " + std::to_string(h.width) + " x " + std::to_string(h.height) + ": pixels",
-      std::uint64_t(h.width) * h.height, limits.max_pixels, "max_pixels");
   return h;
 }
 
