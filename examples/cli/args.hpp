@@ -180,6 +180,10 @@ class Options {
       return std::to_string(v);
     } else {
       char buf[32];
+      if (std::abs(double(v)) < 1e15 && double(v) == std::floor(double(v))) {
+        std::snprintf(buf, sizeof(buf), "%.0f", double(v));  // 20, not 2e+01
+        return buf;
+      }
       for (int digits = 1; digits <= 17; ++digits) {
         std::snprintf(buf, sizeof(buf), "%.*g", digits, double(v));
         if (std::strtod(buf, nullptr) == double(v)) break;
