@@ -10,9 +10,10 @@
 /// @endcode
 /// Values are checked as parse_number() / parse_number_list() do; an unknown option, a missing
 /// value or a malformed number ends the command with a message naming the option, exit code 2.
+/// Only options.cpp and main.cpp include CLI11 (a heavy header): the subcommands see
+/// CLI::App by name only.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -27,6 +28,10 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace abcm::cli {
 
@@ -126,7 +131,12 @@ class Options {
   /// and the value `target` has now as the default.
   template <class T, class = std::enable_if_t<!std::is_invocable_v<T&, const std::string&>>>
   Options& value(const std::string& name, T& target, const std::string& help) {
-    CLI::Option* o = add(
+    std::string shown;
+    if constexpr (std::is_same_v<T, std::string>)
+      shown = target;
+    else if constexpr (std::is_arithmetic_v<T>)
+      shown = format_number(target);
+    add(
         name,
         [&target, name](const std::string& text) {
           if constexpr (std::is_same_v<T, std::string>)
@@ -136,42 +146,47 @@ class Options {
           else
             target = parse_number<T>(name, text);
         },
-        help, type_name<T>());
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (!target.empty()) o->default_str(target);
-    } else if constexpr (std::is_arithmetic_v<T>) {
-      o->default_str(format_number(target));
-    }
+        help, type_name<T>(), shown);
     return *this;
   }
 
   /// `name VALUE`, handed to `handler`; `type` names the value in `--help` (e.g. `LIST`).
   Options& value(const std::string& name, Handler handler, const std::string& help,
                  const std::string& type = "TEXT") {
-    add(name, std::move(handler), help, type);
+    add(name, std::move(handler), help, type, "");
     return *this;
   }
 
   /// `name` without a value: sets `target` to `set`.
   template <class T>
   Options& flag(const std::string& name, T& target, T set, const std::string& help) {
-    app_->add_flag_callback(
+    add_flag(
         name, [&target, set] { target = set; }, help);
     return *this;
   }
 
   /// The arguments that are not options (`name` in `--help`), collected in order.
   Options& positional(const std::string& name, std::vector<std::string>& out,
-                      const std::string& help) {
-    app_->add_option(name, out, help);
-    return *this;
-  }
+                      const std::string& help);
 
   /// Whether the option `name` was given (on the command line or in a config file).
-  bool given(const std::string& name) const { return app_->count(name) > 0; }
+  bool given(const std::string& name) const;
 
-  /// The subcommand's app.
-  CLI::App& app() const { return *app_; }
+  /// Puts the option `name` under the heading `group` in `--help`.
+  Options& group(const std::string& name, const std::string& group);
+
+  /// The default `--help` shows for the option `name` (empty: none).
+  Options& shown_default(const std::string& name, const std::string& text);
+
+  /// Text `--help` prints after the options.
+  Options& footer(const std::string& text);
+
+  /// Options the subcommand does not know go to the main app (CLI11's fallthrough), e.g.
+  /// `--config-file` (settings_file.hpp).
+  Options& pass_unknown_to_main();
+
+  /// The subcommand's `--help`, its usage line starting with `prefix` (e.g. `abcm`).
+  std::string help(const std::string& prefix) const;
 
   /// A number as `--help` shows a default (the shortest text that reads back the same).
   template <class T>
@@ -207,12 +222,9 @@ class Options {
       return "NUMBER";
   }
 
-  CLI::Option* add(const std::string& name, Handler handler, const std::string& help,
-                   const std::string& type) {
-    CLI::Option* o = app_->add_option_function<std::string>(name, std::move(handler), help);
-    o->type_name(type);
-    return o;
-  }
+  void add(const std::string& name, Handler handler, const std::string& help,
+           const std::string& type, const std::string& shown);
+  void add_flag(const std::string& name, std::function<void()> set, const std::string& help);
 
   CLI::App* app_;
 };

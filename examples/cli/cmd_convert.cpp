@@ -70,8 +70,7 @@ int run_convert(ConvertState& state, const abcm::cli::Options& parser) {
                      "--intrinsics needs fx,fy,cx,cy with positive focal lengths");
   abcm::cli::require_one_of("--encoding", encoding, {"ascii", "binary", "binary_compressed"});
   if (files.size() != 2) {
-    std::fprintf(stderr, "abcm convert: IN and OUT are needed\n%s",
-                 parser.app().help("abcm").c_str());
+    std::fprintf(stderr, "abcm convert: IN and OUT are needed\n%s", parser.help("abcm").c_str());
     return 2;
   }
   const std::string& in = files[0];
@@ -142,8 +141,8 @@ int run_convert(ConvertState& state, const abcm::cli::Options& parser) {
 
 abcm::cli::RunFn setup_convert(CLI::App& app) {
   auto state = std::make_shared<ConvertState>();
-  app.footer(kConvertFooter);
   abcm::cli::Options p(app);
+  p.footer(kConvertFooter);
   p.positional("FILES", state->files, "IN OUT (below)");
   p.value("--encoding", state->encoding,
           "ascii | binary | binary_compressed (PCD); ascii | binary (PLY)");

@@ -261,8 +261,8 @@ int run_dress(DressOptions& opt) {
 
 abcm::cli::RunFn setup_dress(CLI::App& app) {
   auto opt = std::make_shared<DressOptions>();
-  app.footer(kDressFooter);
   abcm::cli::Options p(app);
+  p.footer(kDressFooter);
   p.value("--seed", opt->seed, "seed of trial 0 (trial i: S + i)");
   p.value("--trials", opt->trials, "number of trials");
   p.value("--trial", opt->only,

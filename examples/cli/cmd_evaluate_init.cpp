@@ -294,8 +294,8 @@ int run_evaluate_init(EvaluateState& state) {
 
 abcm::cli::RunFn setup_evaluate_init(CLI::App& app) {
   auto state = std::make_shared<EvaluateState>();
-  app.footer(kEvaluateFooter);
   abcm::cli::Options p(app);
+  p.footer(kEvaluateFooter);
   p.value("--scenes-per-category", state->per_category, "N: scenes per garment category");
   p.value("--seed", state->seed, "S: the seeds are S + 1000 * category + scene");
   p.value("--out", state->out_path, "table.json: Table I and the confusion matrix");

@@ -147,8 +147,8 @@ int run_init(const InitState& state) {
 
 abcm::cli::RunFn setup_init(CLI::App& app) {
   auto state = std::make_shared<InitState>();
-  app.footer(kInitFooter);
   abcm::cli::Options p(app);
+  p.footer(kInitFooter);
   p.value("--color", state->color_path, "colour PNG of the garment on the table (required)");
   p.value("--depth", state->depth_path, "registered 16-bit depth PNG (needs --intrinsics)");
   p.value("--intrinsics", state->K, "fx,fy,cx,cy of the depth camera (pixels)");

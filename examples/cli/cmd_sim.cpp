@@ -105,8 +105,8 @@ int run_sim(SimState& state) {
 
 abcm::cli::RunFn setup_sim(CLI::App& app) {
   auto state = std::make_shared<SimState>();
-  app.footer(kSimFooter);
   abcm::cli::Options p(app);
+  p.footer(kSimFooter);
   abcm::cli::declare_world_options(p, state->opt);
   p.value("--out", state->out, "output folder (created)");
   p.value("--rosbag", state->rosbag,

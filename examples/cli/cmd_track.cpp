@@ -171,9 +171,9 @@ abcm::cli::RunFn setup_track(CLI::App& app) {
   auto state = std::make_shared<TrackState>();
   abcm::cli::TrackOptions& opt = state->opt;
   abcm::cli::RecordingOptions& ro = state->ro;
-  app.footer(kFooter);
-  app.fallthrough();  // --config-file FILE is read by the main app (settings_file.hpp)
   abcm::cli::Options p(app);
+  p.footer(kFooter);
+  p.pass_unknown_to_main();  // --config-file FILE is read by the main app (settings_file.hpp)
   abcm::cli::declare_world_options(p, opt);
   p.value("--frames", opt.frames, "frames tracked after frame 0");
   p.value("--occlusion", opt.occlusion,

@@ -9,10 +9,13 @@
 /// runs the command that was chosen.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace abcm::cli {
 

@@ -51,7 +51,7 @@ void tracker_option(Options& p, TrackerEdits& edits, const std::string& name,
       std::is_same_v<T, bool> ? "BOOL"
       : std::is_integral_v<T> ? "INT"
                               : "NUMBER");
-  p.app().get_option(option)->default_str(shown)->group("Tracker settings");
+  p.shown_default(option, shown).group(option, "Tracker settings");
 }
 
 }  // namespace detail

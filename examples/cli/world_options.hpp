@@ -30,7 +30,7 @@ inline void declare_world_options(Options& p, TrackOptions& opt) {
   for (const char* name :
        {"--garment", "--scenario", "--seed", "--size", "--camera", "--background", "--resolution",
         "--no-noise", "--hand", "--no-hand", "--slip", "--slip-frame", "--crossing-arm"})
-    p.app().get_option(name)->group("World (the same options as abcm sim/track: the same world)");
+    p.group(name, "World (the same options as abcm sim/track: the same world)");
 }
 
 /// @brief Checks the world options (size, camera, background, resolution).

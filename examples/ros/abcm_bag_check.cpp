@@ -15,6 +15,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <CLI/CLI.hpp>
 
 #include <abcm/io/json.hpp>
 #include <algorithm>
