@@ -16,7 +16,7 @@ add_custom_target(abcm_api_reference
 # Headers still being written elsewhere whose warnings are reported but do not fail the test
 # yet (paths below include/abcm/); every other warning fails it. Empty this list once they
 # are documented.
-set(ABCM_DOXYGEN_PENDING perception/ robot/ sim/dressing_world.hpp)
+set(ABCM_DOXYGEN_PENDING "")
 add_test(NAME docs:doxygen
   COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE}
           -DDOXYFILE=${PROJECT_BINARY_DIR}/docs/Doxyfile

@@ -93,7 +93,10 @@ struct EdgeDetectorSettings {
 
 /// @brief An axis-aligned pixel rectangle [x0, x1) x [y0, y1).
 struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< bounds (end exclusive)
+  int x0 = 0;  ///< first column
+  int y0 = 0;  ///< first row
+  int x1 = 0;  ///< one past the last column
+  int y1 = 0;  ///< one past the last row
   /// Empty when it has no pixel.
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
@@ -118,7 +121,7 @@ struct PixelRect {
 template <class Scalar_>
 class EdgeDetector {
  public:
-  using Scalar = Scalar_;
+  using Scalar = Scalar_;  ///< the scalar type of the points and the table plane
   /// @brief Precision of the per-pixel work: single precision also for `Scalar = double`
   /// (depth sensors resolve about a millimetre, float better than a micrometre at 10 m);
   /// half the memory traffic and twice the SIMD lanes. Points and normals are returned as

@@ -54,7 +54,7 @@ struct PinholeIntrinsics {
 template <class Scalar_>
 class OrganizedCloud {
  public:
-  using Scalar = Scalar_;
+  using Scalar = Scalar_;  ///< the scalar type of the points
 
   OrganizedCloud() = default;
   /// @brief Wraps `xyz`.
@@ -157,7 +157,7 @@ struct is_organized_cloud_view<OrganizedCloud<S>> : std::true_type {};
 template <class Scalar_, class Depth>
 class DepthImageCloud {
  public:
-  using Scalar = Scalar_;
+  using Scalar = Scalar_;  ///< the scalar type of the points it returns
   DepthImageCloud() = default;
   /// @param depth row-major width x height depth image; @param depth_scale metres per unit
   /// (0.001 for millimetre images); 0 and non-finite values are missing depth.
@@ -207,9 +207,11 @@ class DepthImageCloud {
 /// \f$ v = f_y y/z + c_y \f$ over (point, pixel) pairs: what estimate_intrinsics() fits, and
 /// the Tracker when a cloud does not match its camera's intrinsics. No allocation.
 struct IntrinsicsFit {
-  Eigen::Matrix2d au = Eigen::Matrix2d::Zero(), av = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
-  int count = 0;  ///< pairs added
+  Eigen::Matrix2d au = Eigen::Matrix2d::Zero();  ///< normal matrix of (f_x, c_x) from u
+  Eigen::Matrix2d av = Eigen::Matrix2d::Zero();  ///< normal matrix of (f_y, c_y) from v
+  Eigen::Vector2d bu = Eigen::Vector2d::Zero();  ///< right-hand side of (f_x, c_x)
+  Eigen::Vector2d bv = Eigen::Vector2d::Zero();  ///< right-hand side of (f_y, c_y)
+  int count = 0;                                 ///< pairs added
 
   /// Adds camera-frame point `p` (finite, z > 0) seen at pixel (u, v).
   template <class DP>

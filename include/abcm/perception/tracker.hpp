@@ -181,7 +181,10 @@ struct FrameDiagnostics {
   int cameras = 1;                          ///< cameras whose frames were fused
   int occluded_openings = 0;                ///< openings not moved by vision
   Scalar constraint_violation = Scalar(0);  ///< largest violation after the solve
-  double ms_edges = 0, ms_registration = 0, ms_solve = 0, ms_total = 0;  ///< timings
+  double ms_edges = 0;                      ///< ms: input checks, projection and edge detection
+  double ms_registration = 0;               ///< ms: reverse ICP, Voronoi and free-space steps
+  double ms_solve = 0;                      ///< ms: the constraint solve
+  double ms_total = 0;                      ///< ms: the whole frame
   /// What was wrong with the input and what the tracker did: TrackerFault bits, OR-ed over
   /// the cameras (docs/reliability.md).
   std::uint32_t faults = kFaultNone;
@@ -198,9 +201,10 @@ template <class Cloud>
 struct CameraFrame {
   const Cloud* cloud = nullptr;           ///< width x height organized cloud (required)
   const std::uint8_t* foreign = nullptr;  ///< optional width x height mask, non-zero = other object
-  /// The mask's size when known (0 = not given: it is taken to be the cloud's). A mask of
+  /// The mask's width when known (0 = not given: it is taken to be the cloud's). A mask of
   /// another size is ignored (kMaskIgnored).
-  int foreign_width = 0, foreign_height = 0;
+  int foreign_width = 0;
+  int foreign_height = 0;  ///< the mask's height when known (see foreign_width)
 };
 
 /// @brief Tracks every opening of a Garment (and, through its constraints, the skeleton) in
@@ -217,7 +221,7 @@ struct CameraFrame {
 template <class Scalar_>
 class Tracker {
  public:
-  using Scalar = Scalar_;
+  using Scalar = Scalar_;  ///< the model's scalar type
 
   /// @throws std::invalid_argument for bad settings.
   explicit Tracker(const TrackerSettings<Scalar>& settings = {}) { set_settings(settings); }

@@ -32,9 +32,10 @@ struct DhJoint {
 template <class Scalar_>
 class SerialChain {
  public:
-  using Scalar = Scalar_;
-  using Isometry = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
-  using JointVector = VecX<Scalar>;
+  using Scalar = Scalar_;                                         ///< the scalar type
+  using Isometry = Eigen::Transform<Scalar, 3, Eigen::Isometry>;  ///< a rigid pose
+  using JointVector = VecX<Scalar>;                               ///< one value per joint
+  /// Geometric Jacobian: linear velocity (rows 0-2) and angular velocity (rows 3-5) per joint.
   using Jacobian = Eigen::Matrix<Scalar, 6, Eigen::Dynamic>;
 
   SerialChain() = default;

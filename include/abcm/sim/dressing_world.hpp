@@ -57,7 +57,7 @@ struct DressingWorldSettings {
 template <class Scalar>
 class DressingWorld {
  public:
-  using Mat3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Mat3 = Eigen::Matrix<Scalar, 3, 3>;  ///< a rotation (gripper and rod orientation)
 
   /// A `category` garment placed by `seed` (as the dress scenario: +-4 cm, +-0.25 rad).
   DressingWorld(const std::string& category, std::uint64_t seed,
