@@ -99,6 +99,13 @@ inline void declare_tracker_options(Options& p, TrackerEdits& edits) {
                  "grasp trust length near held points (m; 0: off)", 0.0, 10.0);
   tracker_option(p, edits, "table-support", &S::table_support,
                  "put model points below the table plane back onto it");
+  tracker_option(p, edits, "table-contact", &S::table_contact,
+                 "points this close (m) to the table rest on it: vision moves them only along it "
+                 "(0: off)",
+                 0.0, 1.0);
+  tracker_option(p, edits, "empty-grasp-frames", &S::empty_grasp_frames,
+                 "let go of a grasp whose points the camera sees through this many frames (0: off)",
+                 0, 1000);
 }
 
 /// The edits as one TrackOptions::tune / RecordingOptions::tune function (empty: none).
