@@ -272,7 +272,7 @@ class Tracker {
     return *views_.at(c).detector;
   }
   /// Forgets the motion history and the input history (previous frame, table reference,
-  /// frame number, counters; call when the garment model is re-initialised).
+  /// frame number, counters, the empty-grasp runs; call when the garment model is re-initialised).
   void reset() {
     velocity_.resize(3, 0);
     previous_.resize(3, 0);
@@ -281,6 +281,8 @@ class Tracker {
     frozen_frames_ = 0;
     frame_number_ = next_frame_number_ = -1;
     no_edge_frames_.clear();
+    for (auto& run : empty_runs_)  // empty grasps: counted afresh
+      run.frames = 0;
   }
   /// @brief The sensor's number of the frame given to the next track() (optional): with it,
   /// frames missing in between are reported (kFramesDropped, FrameDiagnostics::frames_dropped).
