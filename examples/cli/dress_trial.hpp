@@ -302,13 +302,11 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   ws.rod_radius = opt.rod_radius;
   ws.render_robot = opt.render_robot;
   {  // the sensor sees the garment and its lifted entry (camera_seeing)
-    sim::DressingWorld<double> probe(opt.category, opt.seed, so, ws);
-    sim::Frame<double> first;
-    probe.render(first);
+    const auto truth = sim::DressingWorld<double>(opt.category, opt.seed, so, ws).ground_truth();
     std::size_t e = 0;
-    while (e + 1 < first.truth.openings.size() && !first.truth.openings[e].entry)
+    while (e + 1 < truth.openings.size() && !truth.openings[e].entry)
       ++e;
-    const auto& loop = first.truth.openings.at(e).loop_table;
+    const auto& loop = truth.openings.at(e).loop_table;
     Vec3<double> lo = loop.rowwise().minCoeff().array() - 0.05, hi = loop.rowwise().maxCoeff();
     hi.head<2>().array() += 0.05;
     lo.z() = 0;
@@ -497,8 +495,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       }
       lifting = false;
       settle_until = frame.time + opt.settle_time;
-      if (opt.restore_after_failure && !opt.oracle) {
-        restore_at = settle_until + (lowering ? 1e9 : 0.0);  // lowering: once it is down
+      if (opt.restore_after_failure && !opt.oracle && !lowering) {  // lowering: once it is down
+        restore_at = settle_until;
         settle_until = restore_at + opt.restore_track_time;
       }
       slip_time = std::numeric_limits<double>::infinity();  // a slip not yet due: next grasp
