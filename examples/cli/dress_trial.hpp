@@ -329,6 +329,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
   // a slip shows as held points the camera sees through: the tracker lets go after 3 frames
   track_settings.empty_grasp_frames = 3;
   perception::Tracker<double> tracker(track_settings);
+  const GraspSettings<double> robot_grasp = grasp_from_above();
   std::vector<std::uint8_t> mask;  // the robot's own pixels (self-filter)
   // the tracker found the robot's grasp empty (the cloth slipped out): not grasped again in
   // the model until the gripper has opened and closed again
@@ -343,7 +344,7 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
     if (!opt.tracker_knows_grasp) gripper = nullptr;
     if (!gripper) grasp_empty = false;
     if (gripper && !garment.holds(0) && !grasp_empty)
-      garment.grasp_near(0, gripper->translation, *gripper);
+      garment.grasp_near(0, gripper->translation, *gripper, robot_grasp);
     if (!gripper && garment.holds(0)) garment.release(0);
     if (gripper && garment.holds(0)) garment.set_grasp_pose(0, *gripper);
     const auto cloud = perception::OrganizedCloud<double>::from_packed(

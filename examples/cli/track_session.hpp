@@ -45,6 +45,14 @@ inline std::vector<std::string> camera_list(const std::string& list) {
 }
 
 /// Options of one simulated tracking run.
+/// A grasp made from above, in the table frame (z up): the fingers pinch the layer facing them
+/// (GraspSettings::facing). The robot's gripper and the simulated hand both take the cloth so.
+inline GraspSettings<double> grasp_from_above() {
+  GraspSettings<double> s;
+  s.facing = Vec3<double>::UnitZ();
+  return s;
+}
+
 struct TrackOptions {
   std::string category = "pants";      ///< garment category
   std::string scenario = "lift";       ///< scenario name
@@ -62,8 +70,9 @@ struct TrackOptions {
   /// grasp are held by a grasp constraint, Garment::grasp_near()).
   std::string grasp = "unknown";
   /// With `grasp` "known": how the model is held (Garment::grasp_near(); `--grasp-carry`
-  /// sets its carry_length).
-  GraspSettings<double> grasp_settings;
+  /// sets its carry_length). The hand takes the cloth from above: it pinches the layer facing
+  /// it (GraspSettings::facing, the table frame's z).
+  GraspSettings<double> grasp_settings = grasp_from_above();
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
   bool use_mask = true;

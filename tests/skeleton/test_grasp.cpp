@@ -155,3 +155,63 @@ TEST_CASE("a grasp at a flat opening's rim holds one layer, not the one under it
   for (std::size_t j = 1; j < held.size(); ++j)
     CHECK((held[j] - held[j - 1] + n) % n == 1);
 }
+
+TEST_CASE("a grasp from above holds the layer facing the fingers, even where the other is nearer",
+          "[garment][grasp]") {
+  // a flat waist, top layer z = 0.004; the model's bottom layer (z = 0) is pushed up to
+  // z = 0.007 by noise in the middle, nearer to the fingers than the top layer there
+  abcm::GarmentGeometry<double> geo;
+  geo.category = GarmentCategory::Cap;
+  const int n = 32;
+  abcm::Points3<double> loop(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double u = double(k) / double(n / 2);  // 0..2
+    const double xb = 0.1 - 0.2 * (u - 1.0);
+    loop.col(k) = k < n / 2 ? Vec3<double>(-0.1 + 0.2 * u, 0.0, 0.004)
+                            : Vec3<double>(xb, 0.0, std::abs(xb) < 0.03 ? 0.007 : 0.0);
+  }
+  geo.openings.push_back({"rim", loop});
+  geo.entry = 0;
+  geo.center = Vec3<double>(0.0, -0.2, 0.0);
+  abcm::Points3<double> branch(3, 1);
+  branch.col(0) = Vec3<double>(0.0, -0.1, 0.0);
+  geo.branches.push_back(branch);
+  const auto top_layer = [](const abcm::Garment<double>& g, Index i) {
+    return std::abs(g.store().positions()(2, i) - 0.004) < 1e-9;
+  };
+  const Vec3<double> tool(0.0, 0.0, 0.009);
+  abcm::GraspSettings<double> s;
+  s.radius = 0.02;
+
+  // not told where the fingers come from: the nearest layer, here the wrong one
+  abcm::Garment<double> blind(geo);
+  const auto nearest = blind.grasp_near(0, tool, pose(0.0, tool), s);
+  REQUIRE(!nearest.empty());
+  for (Index i : nearest)
+    CHECK_FALSE(top_layer(blind, i));
+
+  // from above: the top layer, one contiguous run of it
+  s.facing = Vec3<double>(0.0, 0.0, 2.0);  // any length
+  abcm::Garment<double> g(geo);
+  const auto held = g.grasp_near(0, tool, pose(0.0, tool), s);
+  REQUIRE(held.size() >= 2);
+  for (Index i : held)
+    CHECK(top_layer(g, i));
+  for (std::size_t j = 1; j < held.size(); ++j)
+    CHECK((held[j] - held[j - 1] + n) % n == 1);
+
+  // lifted, the opening opens with its normal into the garment (towards the skeleton, -y)
+  abcm::SolverSettings<double> ss;
+  ss.iterations = 20;
+  for (int f = 1; f <= 10; ++f) {
+    const Vec3<double> up = tool + Vec3<double>(0.0, 0.0, 0.01 * f);
+    g.set_grasp_pose(0, pose(0.0, up));
+    g.solve(ss);
+  }
+  CHECK(g.opening_normal(0).y() < -0.7);
+  CHECK(g.store().positions().allFinite());
+
+  // a non-finite side is refused
+  s.facing = Vec3<double>::Constant(std::nan(""));
+  CHECK_THROWS_AS(g.grasp_near(1, tool, pose(0.0, tool), s), std::invalid_argument);
+}

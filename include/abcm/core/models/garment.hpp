@@ -443,7 +443,8 @@ class Garment {
   /// @brief Grasp `id` at the gripper's tool point `point` (model frame), the gripper being
   /// at `pose`: the boundary point nearest to `point` and its neighbours along its chain, as
   /// far as they are within `settings.radius` of `point`, are held rigidly (one piece of one
-  /// rim: of a flat opening, not the layer under it);
+  /// rim: of a flat opening, not the layer under it; with `settings.facing` known, of the
+  /// layer facing the fingers, see GraspSettings::facing);
   /// when none is that close, the nearest boundary point within `settings.reach` is tethered:
   /// held at its present offset in the gripper's frame, within `settings.tether_slack` (the
   /// fingers close on the cloth behind the rim, and the cloth between them and the rim goes
@@ -460,13 +461,23 @@ class Garment {
     Index nearest = -1;
     const BoundaryComponent* chain = nullptr;
     Scalar best = std::numeric_limits<Scalar>::infinity();
-    for (const auto& o : openings_)
-      for (Index i = o.component.first; i < o.component.first + o.component.count; ++i) {
-        const Scalar d = (x.col(i) - point).norm();
-        if (d < best) {
+    // the nearest point; with `facing` known, the nearest one of the layer facing the fingers
+    // within reach, when there is one
+    for (int pass = settings.facing.isZero() ? 1 : 0; pass < 2 && !chain; ++pass)
+      for (std::size_t k = 0; k < openings_.size(); ++k) {
+        const BoundaryComponent& bc = openings_[k].component;
+        const Vec3<Scalar> side = pass == 0 ? facing_layer_direction(Index(k), settings.facing)
+                                            : Vec3<Scalar>::Zero();
+        for (Index j = 0; j < bc.count; ++j) {
+          const Index i = bc.particle(j);
+          const Scalar d = (x.col(i) - point).norm();
+          if (!(d < best) || (pass == 0 && d > settings.reach)) continue;
+          if (pass == 0 && !((x.col(bc.particle(j + 1)) - x.col(bc.particle(j - 1))).dot(side) >
+                             Scalar(0)))
+            continue;
           best = d;
           nearest = i;
-          chain = &o.component;
+          chain = &bc;
         }
       }
     if (chain && best <= settings.radius) {
@@ -639,9 +650,19 @@ class Garment {
       }
     }
   }
+  // The direction d x u in which opening k runs through its layer facing the side u (see
+  // GraspSettings::facing); d, into the garment, from the end point of the opening's skeleton
+  // branch to its inner point. Zero for a zero-length last segment.
+  Vec3<Scalar> facing_layer_direction(Index k, const Vec3<Scalar>& u) const {
+    const auto& x = store_.positions();
+    const Index b = attachments_.at(std::size_t(k)).branch;
+    const Vec3<Scalar> d = x.col(skeleton_.inner_point(b)) - x.col(skeleton_.end_point(b));
+    return d.cross(u);
+  }
   static void check_grasp(const RigidMotion<Scalar>& pose, const GraspSettings<Scalar>& s) {
     if (!pose.rotation.allFinite() || !pose.translation.allFinite())
       throw std::invalid_argument("abcm::Garment: non-finite grasp pose");
+    if (!s.facing.allFinite()) throw std::invalid_argument("abcm::Garment: non-finite facing");
     if (!(s.slack >= Scalar(0)) || !(s.radius >= Scalar(0)) || !(s.reach >= Scalar(0)) ||
         !(s.tether_slack >= Scalar(0)) || !(s.strength > Scalar(0) && s.strength <= Scalar(1)))
       throw std::invalid_argument("abcm::Garment: bad grasp settings");

@@ -23,6 +23,16 @@ struct GraspSettings {
   /// How far a held point may move from its target before it is pulled back (the slack
   /// radius of GraspConstraint; 0 = held rigidly).
   Scalar slack = Scalar(0);
+  /// The side the fingers come from (model frame, any length; zero = not known): for a grasp
+  /// made from above, the table's normal. A flat opening lies in two layers a few millimetres
+  /// apart, and the model's noise decides which of them is nearer to the grasp point; the
+  /// fingers pinch the layer facing them. With `facing` known, Garment::grasp_near() takes
+  /// the nearest point of the layer facing the fingers: the one the opening runs through in
+  /// the direction \f$ d \times u \f$, u = `facing`, d the direction into the garment (the
+  /// opening's skeleton branch, end point to inner point; the convention of C6, Eq. 24), so
+  /// that the lifted opening's normal points into the garment. A grasp of the other layer
+  /// opens the model inside out, against C6 (measured in docs/robot.md).
+  Vec3<Scalar> facing = Vec3<Scalar>::Zero();
   /// Strength c_s of the grasp constraints, in (0, 1].
   Scalar strength = Scalar(1);
   /// Carry (0 = off): when the gripper moves (Garment::set_grasp_pose()), every free point of
