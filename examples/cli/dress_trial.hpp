@@ -634,7 +634,8 @@ inline DressTrialResult run_dress_trial(const DressTrialOptions& opt) {
       res.insert_true_s_min =
           res.insertions++ == 0 ? s_true : std::min(res.insert_true_s_min, s_true);
       snapshot("lift");
-      const auto path = dressing_path(garment, target);
+      auto path = dressing_path(garment, target);
+      start_at_widest_point(path, garment);  // the rod needs room on every side
       rod_path = detail::rod_path(path, opt.approach_length, opt.exit_length, opt.rod_radius);
       std::vector<robot::RodWaypoint<double>> wp;
       // from where the rod is to the approach point, then along the path

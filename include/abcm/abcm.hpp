@@ -19,6 +19,7 @@
 #include "core/geometry/polygon.hpp"
 #include "core/geometry/rigid_motion.hpp"
 #include "core/geometry/segment.hpp"
+#include "core/geometry/widest_point.hpp"
 #include "core/geometry/writhe.hpp"
 #include "core/models/abcm_builder.hpp"
 #include "core/models/boundary_component.hpp"

@@ -2,6 +2,7 @@
 // Garment models: factories, the whole-model solve (ABCMs + skeleton + attachments),
 // dressing paths, and the behaviour of Sec. V under rigid motion, dragging and misalignment.
 #include <abcm/abcm.hpp>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -434,4 +435,40 @@ TEST_CASE("garment solves stay finite and bounded under large random perturbatio
         CHECK(g.store().positions().colwise().norm().maxCoeff() < before + 2.0 * amplitude + 0.1);
         if (amplitude <= 0.01) CHECK(stats.max_violation_after < stats.max_violation_before);
       }
+}
+
+TEST_CASE("a dressing path can start where b_0 is widest", "[skeleton][garment]") {
+  auto g = abcm::make_garment<double>(GarmentCategory::Pants);
+  const Index leg = g.find_opening("left_leg");
+  // the default pants' waist is a circle: its widest point is its centre
+  auto path = abcm::dressing_path(g, leg);
+  abcm::start_at_widest_point(path, g);
+  CHECK((path.points.col(0) - g.opening_center(0)).norm() < 1e-3);
+  // squash the waist's lower half onto one line (a rim lifted from a layer on the table): the
+  // mean point sinks, the widest point stays inside, farther from the rim than the mean
+  auto W = g.opening_points(0);
+  const double low = W.row(2).mean();
+  for (Index i = 0; i < W.cols(); ++i)
+    W(2, i) = std::max(W(2, i), low);
+  const Vec3<double> mean = g.opening_center(0);
+  auto widest = abcm::dressing_path(g, leg);
+  abcm::start_at_widest_point(widest, g);
+  const auto w = abcm::widest_point(g.opening_points(0));
+  REQUIRE(w.clearance > 0.0);
+  CHECK((widest.points.col(0) - w.point).norm() < 1e-12);
+  CHECK(widest.points.col(0).z() > mean.z() + 0.005);
+  CHECK(widest.start_tangent.isApprox(
+      (widest.points.col(1) - widest.points.col(0)).normalized()));
+  CHECK(widest.points.rightCols(widest.points.cols() - 1) ==
+        abcm::dressing_path(g, leg).points.rightCols(widest.points.cols() - 1));
+  // a flat, closed waist (both layers on one line) has no inside: the path keeps its centre
+  const double mid_y = W.row(1).mean();
+  for (Index i = 0; i < W.cols(); ++i) {
+    W(1, i) = mid_y;
+    W(2, i) = low;
+  }
+  auto flat = abcm::dressing_path(g, leg);
+  const auto before = flat.points;
+  abcm::start_at_widest_point(flat, g);
+  CHECK(flat.points == before);
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../geometry/widest_point.hpp"
 #include "garment.hpp"
 
 namespace abcm {
@@ -40,6 +41,22 @@ struct DressingPath {
   }
 };
 
+namespace detail {
+// DressingPath::start_tangent of `path` from its points (see there).
+template <class Scalar>
+void set_start_tangent(DressingPath<Scalar>& path, const Garment<Scalar>& garment) {
+  path.start_tangent.setZero();
+  for (Index i = 0; i + 1 < path.points.cols(); ++i) {
+    const Vec3<Scalar> d = path.points.col(i + 1) - path.points.col(i);
+    if (d.squaredNorm() > tiny_squared_norm<Scalar>()) {
+      path.start_tangent = d.normalized();
+      break;
+    }
+  }
+  if (path.start_tangent.isZero()) path.start_tangent = garment.opening_normal(path.entry);
+}
+}  // namespace detail
+
 /// @brief The dressing path of `garment` from b_0 to opening `target` (or, with
 /// `target` = -1, to the central point), from the current positions.
 /// @throws std::invalid_argument if `target` is b_0 itself or out of range.
@@ -67,14 +84,7 @@ DressingPath<Scalar> dressing_path(const Garment<Scalar>& garment, Index target)
   for (std::size_t i = 0; i < pts.size(); ++i)
     path.points.col(static_cast<Index>(i)) = pts[i];
   const Index m = path.points.cols();
-  for (Index i = 0; i + 1 < m; ++i) {
-    const Vec3<Scalar> d = path.points.col(i + 1) - path.points.col(i);
-    if (d.squaredNorm() > detail::tiny_squared_norm<Scalar>()) {
-      path.start_tangent = d.normalized();
-      break;
-    }
-  }
-  if (path.start_tangent.isZero()) path.start_tangent = garment.opening_normal(entry);
+  detail::set_start_tangent(path, garment);
   for (Index i = m - 1; i >= 1; --i) {
     const Vec3<Scalar> d = path.points.col(i) - path.points.col(i - 1);
     if (d.squaredNorm() > detail::tiny_squared_norm<Scalar>()) {
@@ -84,6 +94,19 @@ DressingPath<Scalar> dressing_path(const Garment<Scalar>& garment, Index target)
   }
   if (path.end_tangent.isZero() && target >= 0) path.end_tangent = -garment.opening_normal(target);
   return path;
+}
+
+/// @brief `path` (of `garment`) made to start where b_0 is widest (widest_point()) instead of
+/// at its centre, its start tangent recomputed; unchanged when b_0 has no point inside (a
+/// flat, closed opening). A limb or a rod through b_0 then has the most room on every side:
+/// the centre of an opening lifted from a flat layer lies a quarter of the way up it, and a
+/// rod of 2.5 cm radius through it grazes the layer on the table.
+template <class Scalar>
+void start_at_widest_point(DressingPath<Scalar>& path, const Garment<Scalar>& garment) {
+  const WidestPoint<Scalar> w = widest_point(garment.opening_points(path.entry));
+  if (!(w.clearance > Scalar(0)) || path.points.cols() < 1) return;
+  path.points.col(0) = w.point;
+  detail::set_start_tangent(path, garment);
 }
 
 /// @brief The dressing paths of `garment` from the current state: one per target opening
