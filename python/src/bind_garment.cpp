@@ -257,17 +257,20 @@ void bind_garment(py::module_& m) {
       .def(
           "grasp_near",
           [](G& g, int id, const py::handle& point, const py::handle& rotation,
-             const py::handle& translation, double radius, double reach) {
+             const py::handle& translation, double radius, double reach,
+             const py::object& facing) {
             GraspSettings<double> s;
             s.radius = radius;
             s.reach = reach;
+            if (!facing.is_none()) s.facing = vec3(facing, "facing");
             const RigidMotion<double> pose{mat3(rotation, "rotation"),
                                            vec3(translation, "translation")};
             return g.grasp_near(id, vec3(point, "point"), pose, s);
           },
           py::arg("id"), py::arg("point"), py::arg("rotation"), py::arg("translation"),
-          py::arg("radius") = 0.015, py::arg("reach") = 0.08,
-          "Grasp `id` at the tool point; returns the store indices held")
+          py::arg("radius") = 0.015, py::arg("reach") = 0.08, py::arg("facing") = py::none(),
+          "Grasp `id` at the tool point; returns the store indices held. `facing`: the side "
+          "the fingers come from (e.g. the table's normal): they pinch the layer facing them")
       .def(
           "set_grasp_pose",
           [](G& g, int id, const py::handle& rotation, const py::handle& translation) {

@@ -74,6 +74,10 @@ def test_grasp_holds_points():
     assert g.positions[held[0], 2] == pytest.approx(p[2] + 0.1, abs=1e-6)
     g.release(0)
     assert not g.holds(0)
+    # from a side: the fingers take the layer facing them, a non-finite side is refused
+    assert g.grasp_near(1, p, np.eye(3), p, facing=[0, 0, 1])
+    with pytest.raises(ValueError):
+        g.grasp_near(2, p, np.eye(3), p, facing=[np.nan, 0, 1])
 
 
 def test_bad_geometry_raises():
