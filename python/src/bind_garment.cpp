@@ -257,8 +257,7 @@ void bind_garment(py::module_& m) {
       .def(
           "grasp_near",
           [](G& g, int id, const py::handle& point, const py::handle& rotation,
-             const py::handle& translation, double radius, double reach,
-             const py::object& facing) {
+             const py::handle& translation, double radius, double reach, const py::object& facing) {
             GraspSettings<double> s;
             s.radius = radius;
             s.reach = reach;

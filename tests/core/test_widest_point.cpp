@@ -19,8 +19,8 @@ Points3<double> polyline(const std::vector<Vec3<double>>& corners, int per_edge)
   for (Index c = 0; c < n; ++c)
     for (int k = 0; k < per_edge; ++k)
       P.col(c * per_edge + k) =
-          corners[std::size_t(c)] + (corners[std::size_t((c + 1) % n)] - corners[std::size_t(c)]) *
-                                        (double(k) / per_edge);
+          corners[std::size_t(c)] +
+          (corners[std::size_t((c + 1) % n)] - corners[std::size_t(c)]) * (double(k) / per_edge);
   return P;
 }
 
@@ -48,9 +48,12 @@ TEST_CASE("widest_point: the centre of a rectangle, and the incentre of a tilted
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(0.7, Vec3<double>(1, 2, 3).normalized()).toRotationMatrix();
   Points3<double> tent(3, 32);
-  for (int k = 0; k < 16; ++k) tent.col(k) = a + (b - a) * (k / 16.0);  // the base
-  for (int k = 0; k < 8; ++k) tent.col(16 + k) = b + (c - b) * (k / 8.0);
-  for (int k = 0; k < 8; ++k) tent.col(24 + k) = c + (a - c) * (k / 8.0);
+  for (int k = 0; k < 16; ++k)
+    tent.col(k) = a + (b - a) * (k / 16.0);  // the base
+  for (int k = 0; k < 8; ++k)
+    tent.col(16 + k) = b + (c - b) * (k / 8.0);
+  for (int k = 0; k < 8; ++k)
+    tent.col(24 + k) = c + (a - c) * (k / 8.0);
   const Points3<double> turned = R * tent;
   const double la = (c - b).norm(), lb = (a - c).norm(), lc = (b - a).norm();
   const Vec3<double> incentre = (la * a + lb * b + lc * c) / (la + lb + lc);

@@ -457,8 +457,7 @@ TEST_CASE("a dressing path can start where b_0 is widest", "[skeleton][garment]"
   REQUIRE(w.clearance > 0.0);
   CHECK((widest.points.col(0) - w.point).norm() < 1e-12);
   CHECK(widest.points.col(0).z() > mean.z() + 0.005);
-  CHECK(widest.start_tangent.isApprox(
-      (widest.points.col(1) - widest.points.col(0)).normalized()));
+  CHECK(widest.start_tangent.isApprox((widest.points.col(1) - widest.points.col(0)).normalized()));
   CHECK(widest.points.rightCols(widest.points.cols() - 1) ==
         abcm::dressing_path(g, leg).points.rightCols(widest.points.cols() - 1));
   // a flat, closed waist (both layers on one line) has no inside: the path keeps its centre

@@ -21,6 +21,29 @@ abcm::RigidMotion<S> pose(S yaw, const Vec3<S>& t) {
   return m;
 }
 
+// A flat waist of n = 32 points, 20 cm wide, its skeleton towards -y: the top layer at
+// z = 0.004 (the first n / 2 points, x rising), the bottom layer at z = bottom(x).
+template <class Bottom>
+abcm::GarmentGeometry<double> flat_waist(Bottom bottom) {
+  abcm::GarmentGeometry<double> geo;
+  geo.category = GarmentCategory::Cap;
+  const int n = 32;
+  abcm::Points3<double> loop(3, n);
+  for (int k = 0; k < n; ++k) {
+    const double u = double(k) / double(n / 2);  // 0..2
+    const double xb = 0.1 - 0.2 * (u - 1.0);
+    loop.col(k) =
+        k < n / 2 ? Vec3<double>(-0.1 + 0.2 * u, 0.0, 0.004) : Vec3<double>(xb, 0.0, bottom(xb));
+  }
+  geo.openings.push_back({"rim", loop});
+  geo.entry = 0;
+  geo.center = Vec3<double>(0.0, -0.2, 0.0);
+  abcm::Points3<double> branch(3, 1);
+  branch.col(0) = Vec3<double>(0.0, -0.1, 0.0);
+  geo.branches.push_back(branch);
+  return geo;
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("a grasp holds the rim where the gripper takes it, and the opening follows",
@@ -129,22 +152,8 @@ TEST_CASE("grasps reject bad input", "[garment][grasp]") {
 TEST_CASE("a grasp at a flat opening's rim holds one layer, not the one under it",
           "[garment][grasp]") {
   // a flat waist: two layers 4 mm apart (top z = 0.004, bottom z = 0), 20 cm wide
-  abcm::GarmentGeometry<double> geo;
-  geo.category = GarmentCategory::Cap;
   const int n = 32;
-  abcm::Points3<double> loop(3, n);
-  for (int k = 0; k < n; ++k) {
-    const double u = double(k) / double(n / 2);  // 0..2
-    loop.col(k) = k < n / 2 ? Vec3<double>(-0.1 + 0.2 * u, 0.0, 0.004)
-                            : Vec3<double>(0.1 - 0.2 * (u - 1.0), 0.0, 0.0);
-  }
-  geo.openings.push_back({"rim", loop});
-  geo.entry = 0;
-  geo.center = Vec3<double>(0.0, -0.2, 0.0);
-  abcm::Points3<double> branch(3, 1);
-  branch.col(0) = Vec3<double>(0.0, -0.1, 0.0);
-  geo.branches.push_back(branch);
-  abcm::Garment<double> g(geo);
+  abcm::Garment<double> g(flat_waist([](double) { return 0.0; }));
   // the fingers close on the top layer in the middle; the bottom layer is 4 mm under them
   const Vec3<double> tool(0.0, 0.0, 0.006);
   const auto held = g.grasp_near(0, tool, pose(0.0, tool));
@@ -160,22 +169,8 @@ TEST_CASE("a grasp from above holds the layer facing the fingers, even where the
           "[garment][grasp]") {
   // a flat waist, top layer z = 0.004; the model's bottom layer (z = 0) is pushed up to
   // z = 0.007 by noise in the middle, nearer to the fingers than the top layer there
-  abcm::GarmentGeometry<double> geo;
-  geo.category = GarmentCategory::Cap;
   const int n = 32;
-  abcm::Points3<double> loop(3, n);
-  for (int k = 0; k < n; ++k) {
-    const double u = double(k) / double(n / 2);  // 0..2
-    const double xb = 0.1 - 0.2 * (u - 1.0);
-    loop.col(k) = k < n / 2 ? Vec3<double>(-0.1 + 0.2 * u, 0.0, 0.004)
-                            : Vec3<double>(xb, 0.0, std::abs(xb) < 0.03 ? 0.007 : 0.0);
-  }
-  geo.openings.push_back({"rim", loop});
-  geo.entry = 0;
-  geo.center = Vec3<double>(0.0, -0.2, 0.0);
-  abcm::Points3<double> branch(3, 1);
-  branch.col(0) = Vec3<double>(0.0, -0.1, 0.0);
-  geo.branches.push_back(branch);
+  const auto geo = flat_waist([](double x) { return std::abs(x) < 0.03 ? 0.007 : 0.0; });
   const auto top_layer = [](const abcm::Garment<double>& g, Index i) {
     return std::abs(g.store().positions()(2, i) - 0.004) < 1e-9;
   };

@@ -466,14 +466,14 @@ class Garment {
     for (int pass = settings.facing.isZero() ? 1 : 0; pass < 2 && !chain; ++pass)
       for (std::size_t k = 0; k < openings_.size(); ++k) {
         const BoundaryComponent& bc = openings_[k].component;
-        const Vec3<Scalar> side = pass == 0 ? facing_layer_direction(Index(k), settings.facing)
-                                            : Vec3<Scalar>::Zero();
+        const Vec3<Scalar> side =
+            pass == 0 ? facing_layer_direction(Index(k), settings.facing) : Vec3<Scalar>::Zero();
         for (Index j = 0; j < bc.count; ++j) {
           const Index i = bc.particle(j);
           const Scalar d = (x.col(i) - point).norm();
           if (!(d < best) || (pass == 0 && d > settings.reach)) continue;
-          if (pass == 0 && !((x.col(bc.particle(j + 1)) - x.col(bc.particle(j - 1))).dot(side) >
-                             Scalar(0)))
+          if (pass == 0 &&
+              !((x.col(bc.particle(j + 1)) - x.col(bc.particle(j - 1))).dot(side) > Scalar(0)))
             continue;
           best = d;
           nearest = i;
