@@ -17,6 +17,7 @@
 #include "core/geometry/particle_store.hpp"
 #include "core/geometry/plane_fit.hpp"
 #include "core/geometry/polygon.hpp"
+#include "core/geometry/polygon2d.hpp"
 #include "core/geometry/rigid_motion.hpp"
 #include "core/geometry/segment.hpp"
 #include "core/geometry/widest_point.hpp"

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "polygon.hpp"
+#include "polygon2d.hpp"
 
 namespace abcm {
 
@@ -45,26 +47,18 @@ WidestPoint<ScalarOf<Derived>> widest_point(const Eigen::MatrixBase<Derived>& P,
   if (n < 3) return out;
   const Plane<S> plane = best_fit_plane(P);
   const Vec3<S> u = plane.normal.unitOrthogonal(), v = plane.normal.cross(u);
+  std::vector<Point2<S>> poly(static_cast<std::size_t>(n));
   Eigen::Matrix<S, 2, Eigen::Dynamic> q(2, n);
   for (Index i = 0; i < n; ++i) {
     const Vec3<S> d = P.col(i) - plane.point;
     q.col(i) << d.dot(u), d.dot(v);
+    poly[static_cast<std::size_t>(i)] = q.col(i);
   }
-  // signed clearance of a planar point: distance to the nearest edge, negative outside
+  // signed clearance of a planar point: distance to the boundary, negative outside
   const auto clearance = [&](S x, S y) {
-    S best = std::numeric_limits<S>::infinity();
-    bool inside = false;
-    for (Index i = 0, j = n - 1; i < n; j = i++) {
-      const S xi = q(0, i), yi = q(1, i), xj = q(0, j), yj = q(1, j);
-      if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
-      const S ex = xj - xi, ey = yj - yi, len2 = ex * ex + ey * ey;
-      S t = len2 > S(0) ? ((x - xi) * ex + (y - yi) * ey) / len2 : S(0);
-      t = std::clamp(t, S(0), S(1));
-      const S dx = x - (xi + t * ex), dy = y - (yi + t * ey);
-      best = std::min(best, dx * dx + dy * dy);
-    }
-    using std::sqrt;
-    return inside ? sqrt(best) : -sqrt(best);
+    const Point2<S> p(x, y);
+    const S d = distance_to_boundary(poly, p);
+    return point_in_polygon(poly, p) ? d : -d;
   };
   const Eigen::Matrix<S, 2, 1> lo = q.rowwise().minCoeff(), hi = q.rowwise().maxCoeff();
   const int g = std::max(2, grid);

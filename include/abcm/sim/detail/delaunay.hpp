@@ -11,43 +11,17 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../../core/geometry/polygon2d.hpp"
+
 namespace abcm::sim::detail {
 
 /// A 2D point in double precision (the triangulation always runs in double).
 using P2 = Eigen::Vector2d;
 
-/// True when `p` lies inside the closed polygon `poly` (even-odd rule).
-inline bool point_in_polygon(const std::vector<P2>& poly, const P2& p) {
-  bool inside = false;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const P2& a = poly[i];
-    const P2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
-/// Distance from `p` to the segment [a, b].
-inline double point_segment_distance(const P2& p, const P2& a, const P2& b) {
-  const P2 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  double t = l2 > 0.0 ? (p - a).dot(ab) / l2 : 0.0;
-  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-  return (a + t * ab - p).norm();
-}
-
-/// Distance from `p` to the boundary of the closed polygon `poly`.
-inline double distance_to_boundary(const std::vector<P2>& poly, const P2& p) {
-  double best = 1e300;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const double d = point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]);
-    if (d < best) best = d;
-  }
-  return best;
-}
+// The planar polygon tests of the core (core/geometry/polygon2d.hpp).
+using abcm::distance_to_boundary;
+using abcm::point_in_polygon;
+using abcm::point_segment_distance;
 
 /// @brief Bowyer-Watson Delaunay triangulation of `pts`; returns counter-clockwise triangles.
 inline std::vector<std::array<int, 3>> delaunay(const std::vector<P2>& pts) {
