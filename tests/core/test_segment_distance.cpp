@@ -16,13 +16,13 @@ using abcm::Vec3;
 namespace {
 
 template <class S>
-struct Tol;
+struct SegmentTol;
 template <>
-struct Tol<float> {
+struct SegmentTol<float> {
   static constexpr double h = 1e-3, fd = 3e-2, closest = 2e-4;
 };
 template <>
-struct Tol<double> {
+struct SegmentTol<double> {
   static constexpr double h = 1e-6, fd = 1e-6, closest = 1e-9;
 };
 
@@ -88,7 +88,7 @@ TEMPLATE_TEST_CASE("closest points of two segments", "[core][segment]", float, d
     CHECK(cp.s <= S(1));
     CHECK(cp.t >= S(0));
     CHECK(cp.t <= S(1));
-    CHECK(std::sqrt(double(cp.distance_squared)) == Approx(ref).margin(Tol<S>::closest));
+    CHECK(std::sqrt(double(cp.distance_squared)) == Approx(ref).margin(SegmentTol<S>::closest));
   }
   // coincident and collinear overlapping segments
   const Vec3<S> a(S(0), S(0), S(0)), b(S(1), S(0), S(0)), c(S(0.5), S(0), S(0));
@@ -101,15 +101,15 @@ TEMPLATE_TEST_CASE("segment distance constraint: value and gradient", "[core][se
   using S = TestType;
   const auto c = pair_constraint<S>(0.05);
   const Points3<S> x = skew_pair<S>();
-  CHECK(double(c.value(x)) == Approx(0.02 - 0.05).margin(Tol<S>::closest * 10));
-  t::check_gradient_fd(c, x, Tol<S>::h, Tol<S>::fd);
+  CHECK(double(c.value(x)) == Approx(0.02 - 0.05).margin(SegmentTol<S>::closest * 10));
+  t::check_gradient_fd(c, x, SegmentTol<S>::h, SegmentTol<S>::fd);
   // closest point at an end of one segment (clamped s), and both clamped
   Points3<S> y = x;
   y.col(2) = x.col(1) + S(0.3) * (x.col(2) - x.col(1));
-  t::check_gradient_fd(c, y, Tol<S>::h, Tol<S>::fd);
+  t::check_gradient_fd(c, y, SegmentTol<S>::h, SegmentTol<S>::fd);
   y.col(4) = y.col(3) - S(0.2) * (x.col(4) - x.col(3));
-  t::check_gradient_fd(c, y, Tol<S>::h, Tol<S>::fd);
-  t::check_rigid_invariance(c, x, 3u, Tol<S>::fd);
+  t::check_gradient_fd(c, y, SegmentTol<S>::h, SegmentTol<S>::fd);
+  t::check_rigid_invariance(c, x, 3u, SegmentTol<S>::fd);
   t::check_projection_reduces_violation(c, x);
   t::check_pinned_never_move(c, x, 3);
   t::check_satisfied_untouched(pair_constraint<S>(0.01), x);

@@ -21,12 +21,14 @@
 #include <vector>
 
 #include "png_chunks.hpp"
+#include "temp_path.hpp"
 
 using abcm::Index;
 using abcm::io::Image;
 using abcm::io::Image16;
 using abcm::io::Image8;
 using abcm::io::IoError;
+using abcm::test::temp_path;
 
 namespace {
 
@@ -35,11 +37,6 @@ using abcm::test::Bytes;
 using abcm::test::ihdr_body;
 using abcm::test::put32;
 using abcm::test::zlib_compress;
-
-std::string temp_path(const std::string& name) {
-  static const std::string tag = std::to_string(std::random_device{}());
-  return (std::filesystem::temp_directory_path() / ("abcm_io_test_" + tag + "_" + name)).string();
-}
 
 // The folder with the real recordings, or "" (with a warning) if absent.
 std::string data_dir(const std::string& sub) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "png_chunks.hpp"
+#include "temp_path.hpp"
 
 using abcm::Index;
 using abcm::io::IoError;
@@ -21,16 +22,12 @@ using abcm::io::Json;
 using abcm::io::JsonError;
 using abcm::io::ReadLimits;
 using abcm::test::Bytes;
+using abcm::test::temp_path;
 
 namespace {
 
 Bytes bytes_of(const std::string& s) {
   return Bytes(s.begin(), s.end());
-}
-
-std::string temp_path(const std::string& name) {
-  static const std::string tag = std::to_string(std::random_device{}());
-  return (std::filesystem::temp_directory_path() / ("abcm_hostile_" + tag + "_" + name)).string();
 }
 
 // A garment template document: a counter-clockwise regular n-gon of radius r (metres),

@@ -15,17 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "temp_path.hpp"
+
 using abcm::io::IoError;
 using abcm::io::Json;
 using abcm::io::JsonError;
 using abcm::io::parse_json;
+using abcm::test::temp_path;
 
 namespace {
-
-std::string temp_path(const std::string& name) {
-  static const std::string tag = std::to_string(std::random_device{}());
-  return (std::filesystem::temp_directory_path() / ("abcm_io_test_" + tag + "_" + name)).string();
-}
 
 // Parses text expecting a JsonError; returns it.
 JsonError parse_error(const std::string& text, const std::string& source = "doc.json") {

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <random>
 
+#include "math_constants.hpp"
+
 namespace {
 
 using abcm::Index;
 using abcm::Points3;
-constexpr double kPi = 3.14159265358979323846;
+using abcm::test::kPi;
 
 // A figure-eight (lemniscate of Gerono) whose strands cross at the origin, the strand of
 // t = pi/2 at height +h, the one of t = 3 pi/2 at -h; no vertex at the crossing.

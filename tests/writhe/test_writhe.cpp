@@ -11,12 +11,14 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
+#include "math_constants.hpp"
+
 namespace {
 
 using abcm::Index;
 using abcm::Points3;
 using Curve = std::function<Eigen::Vector3d(double)>;
-constexpr double kPi = 3.14159265358979323846;
+using abcm::test::kPi;
 
 // Smooth closed curves on [0, 2 pi) and their derivatives.
 struct Smooth {

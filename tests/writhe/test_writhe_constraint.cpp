@@ -6,12 +6,14 @@
 #include <cmath>
 #include <constraint_checks.hpp>
 
+#include "math_constants.hpp"
+
 namespace {
 
 namespace t = abcm::test;
 using abcm::Index;
 using abcm::Points3;
-constexpr double kPi = 3.14159265358979323846;
+using abcm::test::kPi;
 
 // A coil: a closed chain going twice around, radius 1 +- a, height +- b (|Wr| ~ 1).
 template <class S>
