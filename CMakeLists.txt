@@ -15,6 +15,8 @@ option(ABCM_BENCH_PCL "Build the PCL side-by-side benchmark (needs PCL, e.g. lib
 option(ABCM_BUILD_FUZZERS "Build the libFuzzer targets of the readers (clang; fuzz/, docs/reliability.md)" OFF)
 option(ABCM_WITH_OPENCV "abcm::init: GrabCut segmentation through OpenCV when it is found" ON)
 option(ABCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in abcm's own targets" OFF)
+option(ABCM_UNITY_TESTS "Compile each test executable in unity batches of its folder's files" OFF)
+set(ABCM_UNITY_TESTS_BATCH_SIZE 4 CACHE STRING "Test files per unity batch (0: one per folder)")
 option(ABCM_BUILD_PYTHON "Build the Python module abcm (python/) when pybind11 is found"
        ${ABCM_IS_TOP_LEVEL})
 

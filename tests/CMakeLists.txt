@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# One Catch2 executable per folder; the folder name is the CTest label.
+# One Catch2 executable per folder; the folder name is the CTest label. With ABCM_UNITY_TESTS
+# a folder's files are compiled together in batches: names local to a test file (anonymous
+# namespace, static) must differ between the files of a folder; shared helpers go to support/.
 # A new test file is picked up by re-running CMake (CONFIGURE_DEPENDS).
 find_package(Catch2 REQUIRED)
 include(Catch)
@@ -54,6 +56,10 @@ foreach(label IN LISTS ABCM_TEST_LABELS)
     ABCM_TEST_DATA_DIR="${ABCM_DEFAULT_DATA_DIR}"
     ABCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   abcm_set_warnings(${_exe})
+  if(ABCM_UNITY_TESTS)  # the heavy headers parsed once per batch instead of once per file
+    set_target_properties(${_exe} PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${ABCM_UNITY_TESTS_BATCH_SIZE})
+  endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${label}:" PROPERTIES LABELS ${label})
 endforeach()
 
