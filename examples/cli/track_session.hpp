@@ -80,11 +80,12 @@ struct TrackOptions {
   /// The simulated sensor: "oblique" (sim::Camera::kinect_oblique(), the view of the real
   /// Kinect recordings) or "overhead" (sim::Camera::kinect_above_table()).
   std::string camera = "overhead";
-  std::string size = "child";        ///< template size: "child" or "adult" (`--size`)
-  std::string background = "black";  ///< table top: "black" or "multicolor" (`--background`)
-  double resolution = 0.02;          ///< garment mesh edge length, m (`--resolution`)
-  int slip_frame = 75;               ///< `dress` with `slip`: the frame the grasp lets go
-  bool crossing_arm = false;         ///< an extra arm sweeps across the view (`--crossing-arm`)
+  std::string size = "child";  ///< template size: "child" or "adult" (`--size`)
+  std::string background =
+      "black";                ///< table top: "black", "multicolor" or "wood" (`--background`)
+  double resolution = 0.02;   ///< garment mesh edge length, m (`--resolution`)
+  int slip_frame = 75;        ///< `dress` with `slip`: the frame the grasp lets go
+  bool crossing_arm = false;  ///< an extra arm sweeps across the view (`--crossing-arm`)
   /// Several simulated sensors watching the same scene, fused by the tracker
   /// (`--cameras overhead,oblique`: comma-separated camera names; empty = `camera` alone).
   std::string cameras;
@@ -106,8 +107,11 @@ inline sim::ScenarioOptions<double> scenario_options(const TrackOptions& opt) {
     so.background = sim::Background::Black;
   else if (opt.background == "multicolor")
     so.background = sim::Background::Multicolor;
+  else if (opt.background == "wood")
+    so.background = sim::Background::Wood;
   else
-    throw std::invalid_argument("unknown background '" + opt.background + "' (black, multicolor)");
+    throw std::invalid_argument("unknown background '" + opt.background +
+                                "' (black, multicolor, wood)");
   so.mesh.resolution = opt.resolution;
   so.noise.enabled = opt.noise;
   so.show_hand = opt.show_hand;

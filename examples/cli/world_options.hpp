@@ -19,7 +19,7 @@ inline void declare_world_options(Options& p, TrackOptions& opt) {
   p.value("--seed", opt.seed, "random seed");
   p.value("--size", opt.size, "child | adult");
   p.value("--camera", opt.camera, "overhead | oblique");
-  p.value("--background", opt.background, "black | multicolor");
+  p.value("--background", opt.background, "black | multicolor | wood (floor boards)");
   p.value("--resolution", opt.resolution, "mesh edge length in m");
   p.flag("--no-noise", opt.noise, false, "exact depth and colour");
   p.flag("--hand", opt.show_hand, true, "render the manipulating hand and arm");

@@ -13,6 +13,7 @@
 #include "sim/garment_template.hpp"
 #include "sim/hand.hpp"
 #include "sim/image.hpp"
+#include "sim/photo.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sensor.hpp"

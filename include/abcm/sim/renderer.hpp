@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file renderer.hpp
-/// @brief Z-buffer rasterisation of registered depth, colour and labels: a table (black, or
-/// a multicoloured table cloth) and triangle meshes seen by a pinhole Camera.
+/// @brief Z-buffer rasterisation of registered depth, colour and labels: a table (black, a
+/// multicoloured table cloth, or a wooden floor) and triangle meshes seen by a pinhole Camera.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,9 +19,18 @@ namespace abcm::sim {
 
 /// Table top appearance.
 enum class Background {
-  Black,      ///< a black table top
-  Multicolor  ///< a multicoloured, patterned table cloth
+  Black,       ///< a black table top
+  Multicolor,  ///< a multicoloured, patterned table cloth
+  /// light wooden floor boards (CloPeMa-like photographs): planks 11-16 cm wide of slightly
+  /// different tones, staggered joints, dark gaps and wavy grain along each plank
+  Wood
 };
+
+/// The name of a background as the command line and files spell it: "black",
+/// "multicolor" or "wood".
+inline const char* background_name(Background b) {
+  return b == Background::Black ? "black" : b == Background::Multicolor ? "multicolor" : "wood";
+}
 
 /// @brief The table: a rectangle centred at the table-frame origin in the plane z = 0.
 template <class Scalar>
@@ -155,6 +164,7 @@ class Renderer {
       return {static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v),
               static_cast<std::uint8_t>(v + 2)};
     }
+    if (table_.background == Background::Wood) return wood_color(tx, ty, grain);
     // a patchwork of coloured squares (6 cm) with thin white lines and diagonal stripes
     static const std::uint8_t palette[8][3] = {{220, 40, 40},  {250, 190, 30},  {40, 150, 60},
                                                {30, 90, 200},  {240, 240, 235}, {200, 60, 160},
@@ -175,6 +185,50 @@ class Renderer {
       out[static_cast<std::size_t>(q)] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
     }
     return out;
+  }
+
+  // Floor boards along x: rows of planks (width from the row's hash), plank joints staggered
+  // per row, a dark 1.5 mm gap around each plank, a tone per plank and grain lines that run
+  // along the plank and waver (two sines of the position along it).
+  std::array<std::uint8_t, 3> wood_color(Scalar tx, Scalar ty, int noise) const {
+    const double row_width = 0.135;
+    const auto row = static_cast<std::int64_t>(std::floor(double(ty) / row_width));
+    const std::uint64_t rh = detail::mix64(table_.seed * 31ULL ^ static_cast<std::uint64_t>(row));
+    const double unit = 1.0 / double(std::uint64_t(1) << 53);
+    auto uniform = [&](std::uint64_t h) { return double(h >> 11) * unit; };
+    const double fy = double(ty) / row_width - double(row);  // across the plank, [0, 1)
+    const double length = 0.9 + 0.5 * uniform(rh);           // plank length in this row, m
+    const double shifted = double(tx) + length * uniform(detail::mix64(rh + 1));
+    const auto col = static_cast<std::int64_t>(std::floor(shifted / length));
+    const double fx = shifted / length - double(col);  // along the plank, [0, 1)
+    const std::uint64_t ph = detail::mix64(rh ^ (static_cast<std::uint64_t>(col) * 0x9e37ULL));
+    const double gap = 0.0015;
+    const bool joint = fy * row_width < gap || (1 - fy) * row_width < gap || fx * length < gap ||
+                       (1 - fx) * length < gap;
+    // plank tone: pale oak to light honey, +-8 % brightness
+    const double tone = 0.92 + 0.16 * uniform(ph);
+    const double warm = uniform(detail::mix64(ph + 7));
+    double r = 212 * tone, g = (194 - 8 * warm) * tone, b = (172 - 14 * warm) * tone;
+    // grain: stripes along the plank, bent by two slow sines, stronger in "cathedral" planks
+    const double along = double(tx) + 7.0 * uniform(ph >> 3);
+    const double across = fy * row_width +
+                          0.012 * std::sin(along * (3.0 + 4.0 * uniform(ph >> 5)) + 6.0 * warm) +
+                          0.006 * std::sin(along * 11.0 + 3.0 * tone);
+    const double stripes = std::sin(across * 2.0 * 3.14159265358979 * (90.0 + 60.0 * warm));
+    const double grain_depth = 0.04 + 0.06 * uniform(ph >> 9);
+    const double gshade = 1.0 - grain_depth * (0.5 + 0.5 * stripes) * (0.5 + 0.5 * stripes);
+    r *= gshade;
+    g *= gshade;
+    b *= gshade;
+    if (joint) {
+      r *= 0.55;
+      g *= 0.5;
+      b *= 0.45;
+    }
+    auto byte = [&](double v) {
+      return static_cast<std::uint8_t>(std::clamp(int(std::lround(v)) + noise, 0, 255));
+    };
+    return {byte(r), byte(g), byte(b)};
   }
 
   void raster(RenderBuffers& out, const std::array<Index, 3>& t, std::uint8_t label) {

@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -42,7 +43,11 @@ struct ScenarioOptions {
   std::string size = "child";                 ///< template size: "child" or "adult"
   std::string template_dir;                   ///< empty: template_directory()
   Background background = Background::Black;  ///< table top
-  Scalar frame_rate = Scalar(30);             ///< sensor frames per second
+  Scalar table_half_x = Scalar(0.8);          ///< half extent of the table top along x (m)
+  Scalar table_half_y = Scalar(0.6);  ///< half extent along y (a floor: larger than the view)
+  /// the garment's colour (RGB in [0, 1]); unset: one of six, drawn from the seed
+  std::optional<Vec3<Scalar>> garment_color;
+  Scalar frame_rate = Scalar(30);       ///< sensor frames per second
   int steps_per_frame = 4;              ///< cloth steps per frame (time step = 1 / (rate * steps))
   MeshOptions<Scalar> mesh;             ///< resolution and panel thickness
   bool vary = true;                     ///< random size / shape variation of the template
@@ -142,7 +147,10 @@ class Scenario {
         template_(options.vary ? vary_template(garment, seed, options.variation) : garment),
         mesh_(make_garment_mesh(template_, options.mesh)),
         renderers_() {
-    const TableSettings<Scalar> table{Scalar(0.8), Scalar(0.6), options.background, seed + 17};
+    if (!(options.table_half_x > Scalar(0)) || !(options.table_half_y > Scalar(0)))
+      throw std::invalid_argument("abcm::sim::Scenario: table extents must be > 0");
+    const TableSettings<Scalar> table{options.table_half_x, options.table_half_y,
+                                      options.background, seed + 17};
     renderers_.emplace_back(options.camera, table);
     for (const auto& c : options.extra_cameras)
       renderers_.emplace_back(c, table);
@@ -320,6 +328,11 @@ class Scenario {
         {Scalar(0.80), Scalar(0.62), Scalar(0.20)}, {Scalar(0.48), Scalar(0.26), Scalar(0.58)}};
     const auto* c = colors[rng() % 6];
     albedo_ = Vec3<Scalar>(c[0], c[1], c[2]);
+    if (options_.garment_color) {  // drawn above all the same: the other draws stay as they are
+      albedo_ = *options_.garment_color;
+      if (!albedo_.allFinite() || albedo_.minCoeff() < Scalar(0) || albedo_.maxCoeff() > Scalar(1))
+        throw std::invalid_argument("abcm::sim::Scenario: garment_color must be RGB in [0, 1]");
+    }
     skin_ = Vec3<Scalar>(Scalar(0.86), Scalar(0.66), Scalar(0.54));
     // placement: template bounding-box centre to a random point near the table centre
     const Eigen::Matrix<Scalar, 2, 1> lo = template_.outline.rowwise().minCoeff();
