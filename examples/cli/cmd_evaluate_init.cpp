@@ -2,7 +2,8 @@
 /// @file cmd_evaluate_init.cpp
 /// @brief `abcm evaluate-init`: the paper's Table I (Sec. VIII-A) and the confusion matrix on
 /// random simulated flat garments (all seven categories, child and adult, black table and
-/// multicoloured table cloth, random position, rotation, shape variation and wrinkles).
+/// multicoloured table cloth, random position, rotation, shape variation and wrinkles), or
+/// (`--photo`) on simulated colour photographs of garments on a wooden floor.
 #include <abcm/init.hpp>
 #include <abcm/io.hpp>
 #include <abcm/sim.hpp>
@@ -27,15 +28,21 @@ const char* kEvaluateFooter =
     "  length and orientation errors against the true segments, image pixels and millimetres\n"
     "  on the table, per background) and the confusion matrix. Child garments are seen by the\n"
     "  default simulated Kinect (0.9 m above the table), adult ones from F times as far\n"
-    "  (--adult-view) so that they fit in the image.\n";
+    "  (--adult-view) so that they fit in the image. A scene whose garment reaches the image\n"
+    "  border is drawn again with the seed + 100000 (up to 20 times; --allow-cut keeps it).\n"
+    "  --photo: colour-only 1280 x 1024 photographs of the garment on a wooden floor under\n"
+    "  uneven light with a contact shadow; the two columns are garments of a colour that\n"
+    "  stands out from the wood (dark, saturated) and of a low-contrast one (grey, white,\n"
+    "  beige, light blue).\n";
 
 /// What `abcm evaluate-init`'s options write to.
 struct EvaluateState {
   int per_category = 10;
   std::uint64_t seed = 5000;
   std::string out_path, method = "auto", debug_dir;
-  bool colour_only = false;
+  bool colour_only = false, photo = false, allow_cut = false;
   double adult_eye = 1.25;
+  double photo_focal = 1100;  ///< --photo: focal length of the 1280 x 1024 camera (pixels)
   abcm::init::RgbdInitSettings settings;
 };
 
@@ -77,13 +84,67 @@ abcm::io::Json stats_json(const Condition& c) {
   return o;
 }
 
+/// --photo garment colours (RGB in [0, 1]): [0] stands out from light wood, [1] does not.
+const double kPhotoPalette[2][6][3] = {{{0.08, 0.09, 0.12},
+                                        {0.16, 0.22, 0.42},
+                                        {0.62, 0.10, 0.12},
+                                        {0.10, 0.32, 0.18},
+                                        {0.05, 0.05, 0.05},
+                                        {0.30, 0.14, 0.38}},
+                                       {{0.55, 0.55, 0.56},
+                                        {0.74, 0.74, 0.74},
+                                        {0.93, 0.93, 0.90},
+                                        {0.80, 0.70, 0.55},
+                                        {0.64, 0.72, 0.85},
+                                        {0.66, 0.60, 0.46}}};
+
+/// True when a garment pixel of `label` lies on the image border.
+bool garment_on_border(const abcm::sim::LabelImage& label) {
+  const Index W = label.width, H = label.height;
+  for (Index v = 0; v < H; ++v)
+    for (Index u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : std::max<Index>(1, W - 1))
+      if (label.data[std::size_t(v * W + u)] == abcm::sim::kLabelGarment) return true;
+  return false;
+}
+
+/// The scenario options of scene `i` (seed `s`) of the run.
+abcm::sim::ScenarioOptions<double> scene_options(const EvaluateState& state, int i,
+                                                 std::uint64_t s) {
+  const int b = i % 2;
+  abcm::sim::ScenarioOptions<double> so;
+  so.size = (i / 2) % 2 ? "adult" : "child";
+  const bool adult = so.size == "adult";
+  if (state.photo) {
+    so.background = abcm::sim::Background::Wood;
+    so.table_half_x = so.table_half_y = 3.0;  // a floor beyond the view
+    const auto* c = kPhotoPalette[b][abcm::sim::detail::mix64(s * 977ULL) % 6];
+    so.garment_color = Eigen::Vector3d(c[0], c[1], c[2]);
+    abcm::sim::Intrinsics<double> k;
+    k.width = 1280;
+    k.height = 1024;
+    k.fx = k.fy = state.photo_focal;
+    k.cx = 639.5;
+    k.cy = 511.5;
+    // a photograph from above, slightly tilted, from higher up for adult garments
+    so.camera =
+        abcm::sim::Camera<double>::look_at((adult ? 1.5 : 1.0) * Eigen::Vector3d(0, -0.12, 1.0),
+                                           Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0), k);
+    return so;
+  }
+  so.background = b ? abcm::sim::Background::Multicolor : abcm::sim::Background::Black;
+  if (adult)  // the same view from higher up, so an adult garment fits
+    so.camera = abcm::sim::Camera<double>::look_at(
+        state.adult_eye * Eigen::Vector3d(0, -0.33, 0.9), Eigen::Vector3d::Zero(),
+        Eigen::Vector3d(0, 1, 0), abcm::sim::Intrinsics<double>::kinect_v1());
+  return so;
+}
+
 int run_evaluate_init(EvaluateState& state) {
   const int per_category = state.per_category;
   const std::uint64_t seed = state.seed;
   const std::string &out_path = state.out_path, &method = state.method;
   const std::string& debug_dir = state.debug_dir;
-  const bool colour_only = state.colour_only;
-  const double adult_eye = state.adult_eye;
+  const bool colour_only = state.colour_only || state.photo;
   abcm::init::RgbdInitSettings& settings = state.settings;
   if (per_category < 1) throw std::invalid_argument("--scenes-per-category must be >= 1");
   if (method == "colour-models")
@@ -102,23 +163,38 @@ int run_evaluate_init(EvaluateState& state) {
   std::vector<std::vector<int>> confusion(C, std::vector<int>(C, 0));
   Condition cond[2];
   const char* cond_name[2] = {"black", "multicolor"};
+  if (state.photo) {
+    cond_name[0] = "wood";
+    cond_name[1] = "wood_low_contrast";
+  }
+  int redrawn = 0, kept_cut = 0;
   std::vector<Worst> worst;
   std::string segmentation_ran;
   const double deg = 180.0 / EIGEN_PI;
 
   for (std::size_t ci = 0; ci < C; ++ci)
     for (int i = 0; i < per_category; ++i) {
-      const std::uint64_t s = seed + 1000 * ci + std::uint64_t(i);
       const int b = i % 2;
+      // a scene whose garment reaches the image border is drawn again (the paper's set-up:
+      // the whole garment in view), with the seed + 100000
+      std::unique_ptr<abcm::sim::Scenario<double>> scene_ptr;
+      abcm::sim::Frame<double> frame;
       abcm::sim::ScenarioOptions<double> so;
-      so.size = sizes[std::size_t((i / 2) % 2)];
-      so.background = b ? abcm::sim::Background::Multicolor : abcm::sim::Background::Black;
-      if (so.size == "adult")  // the same view from higher up, so an adult garment fits
-        so.camera = abcm::sim::Camera<double>::look_at(
-            adult_eye * Eigen::Vector3d(0, -0.33, 0.9), Eigen::Vector3d::Zero(),
-            Eigen::Vector3d(0, 1, 0), abcm::sim::Intrinsics<double>::kinect_v1());
-      abcm::sim::Scenario<double> scene(categories[ci], "flat", s, so);
-      const auto frame = scene.render();
+      std::uint64_t s = 0;
+      for (int attempt = 0;; ++attempt) {
+        s = seed + 1000 * ci + std::uint64_t(i) + 100000 * std::uint64_t(attempt);
+        so = scene_options(state, i, s);
+        scene_ptr = std::make_unique<abcm::sim::Scenario<double>>(categories[ci], "flat", s, so);
+        frame = scene_ptr->render();
+        const bool cut = garment_on_border(frame.label);
+        if (!cut || state.allow_cut || attempt == 19) {
+          kept_cut += cut ? 1 : 0;
+          break;
+        }
+        ++redrawn;
+      }
+      if (state.photo) abcm::sim::apply_photo_lighting<double>(frame.color, frame.label, s);
+      const abcm::sim::Scenario<double>& scene = *scene_ptr;
       const auto& cam = scene.camera();
       const int W = int(frame.color.width), H = int(frame.color.height);
       settings.table = abcm::init::table_pose_from(cam);  // the known camera pose
@@ -217,10 +293,14 @@ int run_evaluate_init(EvaluateState& state) {
       if (scene_worst > 50) dump(r);
     }
 
-  std::printf("segmentation: %s%s\n", segmentation_ran.c_str(),
-              colour_only ? " (colour only, no depth)" : "");
+  std::printf("segmentation: %s%s%s\n", segmentation_ran.c_str(),
+              colour_only ? " (colour only, no depth)" : "",
+              state.photo ? ", simulated photographs on a wooden floor" : "");
+  std::printf("scenes drawn again because the garment reached the image border: %d%s\n", redrawn,
+              kept_cut ? (" (" + std::to_string(kept_cut) + " kept cut)").c_str() : "");
   std::printf("\nTable I: initialisation errors against the true opening segments\n");
-  std::printf("%-34s %9s %9s   %9s %9s\n", "", "black", "", "multicol", "");
+  std::printf("%-34s %9s %9s   %9s %9s\n", "", state.photo ? "wood" : "black", "",
+              state.photo ? "low contr" : "multicol", "");
   std::printf("%-34s %9s %9s   %9s %9s\n", "", "mean", "SD", "mean", "SD");
   auto row = [&](const char* name, abcm::init::RunningStats Condition::*m) {
     std::printf("%-34s %9.2f %9.2f   %9.2f %9.2f\n", name, (cond[0].*m).mean(), (cond[0].*m).sd(),
@@ -237,12 +317,10 @@ int run_evaluate_init(EvaluateState& state) {
   row("position error, mm (table)", &Condition::pos_mm_visible);
   row("length error, mm (table)", &Condition::len_mm_visible);
   row("orientation error, deg (table)", &Condition::ori_visible);
-  std::printf(
-      "openings (of correctly classified garments) outside the image: %d black, %d "
-      "multicolor\n",
-      cond[0].hidden, cond[1].hidden);
-  std::printf("scenes with the garment touching the image border: %d black, %d multicolor\n",
-              cond[0].cut, cond[1].cut);
+  std::printf("openings (of correctly classified garments) outside the image: %d %s, %d %s\n",
+              cond[0].hidden, cond_name[0], cond[1].hidden, cond_name[1]);
+  std::printf("scenes with the garment touching the image border: %d %s, %d %s\n", cond[0].cut,
+              cond_name[0], cond[1].cut, cond_name[1]);
   int total = 0, correct = 0;
   for (const auto& c : cond) {
     total += c.scenes;
@@ -282,10 +360,12 @@ int run_evaluate_init(EvaluateState& state) {
                                                {"seed", double(seed)},
                                                {"segmentation", segmentation_ran},
                                                {"colour_only", colour_only},
+                                               {"photo", state.photo},
+                                               {"scenes_redrawn", redrawn},
                                                {"categories", cats},
                                                {"confusion", cm},
-                                               {"black", stats_json(cond[0])},
-                                               {"multicolor", stats_json(cond[1])}});
+                                               {cond_name[0], stats_json(cond[0])},
+                                               {cond_name[1], stats_json(cond[1])}});
     abcm::io::write_json(out_path, table);
     std::printf("wrote %s\n", out_path.c_str());
   }
@@ -313,6 +393,12 @@ abcm::cli::RunFn setup_evaluate_init(CLI::App& app) {
   p.flag("--colour-only", state->colour_only, true,
          "without the depth image (colour segmentation, matching in pixels; the errors are "
          "still measured on the table through the true camera pose)");
+  p.flag("--photo", state->photo, true,
+         "simulated colour photographs (1280 x 1024) on a wooden floor under uneven light, "
+         "garments of contrasting and of low-contrast colours (implies --colour-only)");
+  p.value("--photo-focal", state->photo_focal, "--photo: focal length in pixels");
+  p.flag("--allow-cut", state->allow_cut, true,
+         "keep scenes whose garment reaches the image border instead of drawing them again");
   return [state] { return run_evaluate_init(*state); };
 }
 

@@ -31,7 +31,7 @@ const char* kInitFooter =
 
 /// What `abcm init`'s options write to.
 struct InitState {
-  std::string color_path, depth_path, out_path, debug_path, size = "all";
+  std::string color_path, depth_path, out_path, debug_path, size = "all", method = "auto";
   std::vector<double> K;
 };
 
@@ -74,12 +74,21 @@ int run_init(const InitState& state) {
     frame.cx = K[2];
     frame.cy = K[3];
   }
-  const auto init = abcm::init::initialise_rgbd<double>(frame, priors);
+  abcm::init::RgbdInitSettings settings;
+  if (state.method == "colour-models")
+    settings.method = abcm::init::SegmentationMethod::ColourModels;
+  else if (state.method != "auto")
+    throw std::invalid_argument("--segmentation must be auto or colour-models");
+  const auto init = abcm::init::initialise_rgbd<double>(frame, priors, settings);
   const auto& r = init.result;
   const bool metric = init.metric;
   const auto& prior = priors[std::size_t(r.prior)];
   auto to_pixel = [&](const Eigen::Vector2d& q) { return init.to_pixel(q); };
   std::printf("segmentation: %s\ncategory: %s\n", init.segmentation.c_str(), r.category.c_str());
+  if (init.touches_border)
+    std::fprintf(stderr,
+                 "warning: the garment reaches the image border; openings found along it may be "
+                 "where the image ends, not the garment\n");
   abcm::io::Json scores = abcm::io::Json::object();
   for (std::size_t k = 0; k < priors.size(); ++k) {
     const std::string key =
@@ -127,6 +136,7 @@ int run_init(const InitState& state) {
   }
   const auto result = abcm::io::Json::object({{"category", r.category},
                                               {"segmentation", init.segmentation},
+                                              {"touches_border", init.touches_border},
                                               {"scores", scores},
                                               {"metric", metric},
                                               {"openings", openings},
@@ -155,6 +165,8 @@ abcm::cli::RunFn setup_init(CLI::App& app) {
   p.value("--size", state->size, "child | adult | all: the template sizes tried");
   p.value("--out", state->out_path, "result.json: category, openings, skeleton");
   p.value("--debug-image", state->debug_path, "overlay PNG (below)");
+  p.value("--segmentation", state->method,
+          "auto (GrabCut when built with OpenCV) | colour-models (abcm's own only)");
   return [state] { return run_init(*state); };
 }
 

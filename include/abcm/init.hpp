@@ -5,6 +5,8 @@
 #pragma once
 
 #include "abcm.hpp"
+#include "init/colour_mixture.hpp"
+#include "init/colour_segmentation.hpp"
 #include "init/contour.hpp"
 #include "init/debug_overlay.hpp"
 #include "init/evaluation.hpp"

@@ -140,6 +140,8 @@ void bind_init(py::module_& m) {
       .def_property_readonly(
           "prior", [](const Init& r) { return r.result.prior; }, "index of the best prior")
       .def_readonly("metric", &Init::metric, "True with depth: geometry and pose are defined")
+      .def_readonly("touches_border", &Init::touches_border,
+                    "True when the mask reaches the image border (the garment may be cut)")
       .def_property_readonly(
           "mask",
           [](const Init& r) {

@@ -19,6 +19,7 @@ def test_initialise_from_colour_and_depth(category):
     metres = f.depth  # float32 metres, NaN = missing
     r = abcm.init.initialise_rgbd(f.color, metres, K, priors=priors)
     assert r.metric and r.category == category
+    assert not r.touches_border  # the flat scene's garment lies inside the image
     assert len(r.scores) == len(priors)
     # the table frame agrees with the simulation's: heights of the cloud points
     R, t = r.table_from_camera_rotation, r.table_from_camera_translation

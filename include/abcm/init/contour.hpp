@@ -27,26 +27,22 @@ struct Mask {
   }
 };
 
-/// @brief Keeps only the largest 4-connected foreground region of `mask` (in place);
-/// returns its pixel count (0 if the mask is empty).
-inline std::size_t keep_largest_region(Mask& mask) {
+namespace detail {
+/// Labels the 4-connected foreground regions of `mask` 1, 2, ... in `label` (0: background)
+/// and returns how many there are.
+inline int label_regions(const Mask& mask, std::vector<int>& label) {
   const std::size_t n = std::size_t(mask.width) * std::size_t(mask.height);
-  if (mask.data.size() != n)
-    throw std::invalid_argument("abcm::init::keep_largest_region: bad mask");
-  std::vector<int> label(n, 0);
+  label.assign(n, 0);
   std::vector<std::size_t> stack;
-  int best_label = 0, current = 0;
-  std::size_t best_size = 0;
+  int current = 0;
   for (std::size_t start = 0; start < n; ++start) {
     if (!mask.data[start] || label[start]) continue;
     ++current;
-    std::size_t size = 0;
     stack.assign(1, start);
     label[start] = current;
     while (!stack.empty()) {
       const std::size_t p = stack.back();
       stack.pop_back();
-      ++size;
       const int u = int(p % std::size_t(mask.width)), v = int(p / std::size_t(mask.width));
       const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
       for (int k = 0; k < 4; ++k) {
@@ -59,14 +55,50 @@ inline std::size_t keep_largest_region(Mask& mask) {
         }
       }
     }
-    if (size > best_size) {
-      best_size = size;
-      best_label = current;
-    }
   }
+  return current;
+}
+
+/// Keeps the region with the largest sum of `weight(p)` over its pixels; returns its pixel count.
+template <class Weight>
+std::size_t keep_heaviest_region(Mask& mask, Weight weight) {
+  const std::size_t n = std::size_t(mask.width) * std::size_t(mask.height);
+  std::vector<int> label;
+  const int regions = label_regions(mask, label);
+  std::vector<double> total(std::size_t(regions) + 1, 0.0);
+  std::vector<std::size_t> size(std::size_t(regions) + 1, 0);
   for (std::size_t p = 0; p < n; ++p)
-    mask.data[p] = label[p] == best_label && best_label ? 1 : 0;
-  return best_size;
+    if (label[p]) {
+      total[std::size_t(label[p])] += weight(p);
+      ++size[std::size_t(label[p])];
+    }
+  std::size_t best = 0;
+  for (std::size_t r = 1; r <= std::size_t(regions); ++r)
+    if (best == 0 || total[r] > total[best]) best = r;
+  for (std::size_t p = 0; p < n; ++p)
+    mask.data[p] = best && label[p] == int(best) ? 1 : 0;
+  return best ? size[best] : 0;
+}
+}  // namespace detail
+
+/// @brief Keeps only the largest 4-connected foreground region of `mask` (in place);
+/// returns its pixel count (0 if the mask is empty).
+inline std::size_t keep_largest_region(Mask& mask) {
+  const std::size_t n = std::size_t(mask.width) * std::size_t(mask.height);
+  if (mask.data.size() != n)
+    throw std::invalid_argument("abcm::init::keep_largest_region: bad mask");
+  return detail::keep_heaviest_region(mask, [](std::size_t) { return 1.0; });
+}
+
+/// @brief Keeps only the 4-connected foreground region of `mask` with the largest sum of
+/// `weight` (one value per pixel, e.g. how strongly each stands out from the background);
+/// returns its pixel count (0 if the mask is empty).
+/// @throws std::invalid_argument on a bad mask or a weight of another size.
+inline std::size_t keep_strongest_region(Mask& mask, const std::vector<float>& weight) {
+  const std::size_t n = std::size_t(mask.width) * std::size_t(mask.height);
+  if (mask.data.size() != n || weight.size() != n)
+    throw std::invalid_argument("abcm::init::keep_strongest_region: bad mask or weights");
+  return detail::keep_heaviest_region(mask, [&](std::size_t p) { return double(weight[p]); });
 }
 
 /// @brief Outer boundary of the foreground region containing the first foreground pixel in

@@ -23,6 +23,7 @@
 
 #include "../core/geometry/polygon.hpp"
 #include "../core/models/garment.hpp"
+#include "colour_segmentation.hpp"
 #include "contour.hpp"
 #include "grabcut.hpp"
 #include "initialiser.hpp"
@@ -88,7 +89,7 @@ TablePose table_pose_from(const Camera& cam) {
 /// @brief Which segmentation initialise_rgbd() runs (Sec. VI, step 1).
 enum class SegmentationMethod {
   Auto,         ///< GrabCut (grabcut.hpp) when abcm was built with OpenCV, else the colour models
-  ColourModels  ///< the Gaussian colour models of segmentation.hpp only
+  ColourModels  ///< the colour models of segmentation.hpp / colour_segmentation.hpp only
 };
 
 /// @brief Settings of initialise_rgbd().
@@ -131,7 +132,10 @@ struct RgbdInitialisation {
   bool metric = false;          ///< true with depth: `geometry` and the pose are defined
   Mask mask;                    ///< the foreground mask used
   std::string segmentation;     ///< "grabcut", "colour-models" or "given" (settings.mask)
-  Eigen::Matrix2Xd polygon;     ///< the garment's outline polygon (polygon frame, Sec. VI)
+  /// the mask reaches the image border: the garment is probably cut by it, and openings
+  /// found along the border are where the image ends, not where the garment does
+  bool touches_border = false;
+  Eigen::Matrix2Xd polygon;  ///< the garment's outline polygon (polygon frame, Sec. VI)
   /// Table frame from camera frame: x_table = R x_camera + t. Give both to the tracker as
   /// its camera pose (TrackerSettings::camera_rotation = R, camera_translation = t).
   Eigen::Matrix<Scalar, 3, 3> table_from_camera_rotation = Eigen::Matrix<Scalar, 3, 3>::Identity();
@@ -245,8 +249,12 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
       R = settings.table->R;
       t = settings.table->t;
     } else {  // table plane: fitted to the points the colour segmentation calls background
+      // (coarse cells and one refinement: the plane only needs most of the background)
+      SegmentationSettings coarse = settings.segmentation;
+      coarse.colour_iterations = std::min(coarse.colour_iterations, 1);
+      if (coarse.colour_cell == 0) coarse.colour_cell = std::max(2, (std::max(W, H) + 100) / 200);
       const Mask colour_mask =
-          settings.mask ? *settings.mask : segment_by_colour(W, H, rgb, settings.segmentation);
+          settings.mask ? *settings.mask : segment_by_colour(W, H, rgb, coarse);
       const int step = std::max(1, settings.table_sample_step);
       std::vector<Eigen::Vector3d> bg;
       for (int v = 0; v < H; v += step)
@@ -294,6 +302,12 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
       out.segmentation = "grabcut";
     }
   }
+  for (int v = 0; v < H && !out.touches_border; ++v)
+    for (int u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : std::max(1, W - 1))
+      if (out.mask.at(u, v)) {
+        out.touches_border = true;
+        break;
+      }
   const Eigen::Matrix2Xd boundary = trace_boundary(out.mask);
   if (boundary.cols() < 10)
     throw std::runtime_error("abcm::init::initialise_rgbd: no garment found in the image");

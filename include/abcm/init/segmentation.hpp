@@ -26,7 +26,7 @@
 
 namespace abcm::init {
 
-/// @brief Parameters of segment_garment() and segment_by_colour().
+/// @brief Parameters of segment_garment() and segment_by_colour() (colour_segmentation.hpp).
 struct SegmentationSettings {
   double height_threshold = 0.002;  ///< pre-segmentation: foreground above this height (m)
   double height_sigma = 0.0005;     ///< spread of the (window-averaged) height evidence (m)
@@ -36,8 +36,31 @@ struct SegmentationSettings {
   /// the garment (or a garment part coloured like the table) cannot outvote clear heights
   double colour_cap = 3.0;
   bool use_colour = true;  ///< refine with the colour models
-  int border = 8;          ///< colour only: the image border (pixels) that samples the background
+  int border = 8;  ///< colour only: the image border (pixels, at least 3 % of the smaller side)
+                   ///< that samples the background
   int colour_iterations = 4;  ///< colour only: refinements of the two colour models
+  int colour_cell = 0;        ///< colour only: cell size in pixels (0: about 1/400 of the image)
+  bool colour_light = true;   ///< colour only: model and divide out uneven light
+  double colour_texture_weight = 4.0;    ///< colour only: weight of the texture feature
+  int colour_background_components = 5;  ///< colour only: Gaussians of the background model
+  int colour_garment_components = 3;     ///< colour only: Gaussians of the garment model
+  /// colour only: garment Gaussians explaining less than this fraction of its cells are dropped
+  double colour_garment_min_weight = 0.01;
+  /// colour only: the least spread (standard deviation, colour levels) of a background
+  /// Gaussian, so that a floor board of a tone not seen on the border is still background
+  double colour_background_spread = 3.0;
+  /// colour only: radius (pixels at 1280 columns, scaled with the image) of the closing that
+  /// removes thin dark lines (board gaps, grain) before the colour is taken
+  int colour_closing = 2;
+  /// colour only: the background may also appear in a shadow (darkened by 0.85, 0.7 or 0.55)
+  /// or a highlight (brightened by 1.2 or 1.4), at a cost of `colour_light_cost`
+  /// (log-likelihood): a contact shadow or a lamp's bright spot is not the garment
+  bool colour_light_tolerance = true;
+  double colour_light_cost = 1.0;  ///< colour only: see colour_light_tolerance
+  /// colour only: the seed is the cells less likely under the background model than this
+  /// quantile of its own border cells ...
+  double colour_seed_quantile = 0.98;
+  double colour_seed_margin = 2.0;  ///< ... by this much (log-likelihood)
   /// RGB-D: evidence against the garment (in units of the height term) where the depth is
   /// unknown, e.g. beyond the table's edge
   double unknown_height_penalty = 4.0;
@@ -159,42 +182,6 @@ inline Mask segment_garment(int width, int height, const std::vector<float>& raw
           std::isfinite(h) ? (h - s.height_threshold) / s.height_sigma : -s.unknown_height_penalty;
       m.data[p] = llr + hterm > 0 ? 1 : 0;
     }
-  }
-  keep_largest_region(m);
-  return m;
-}
-
-/// @brief Foreground mask from colour alone (no depth, unknown table plane): the image
-/// border samples the background colour, pixels unlikely under it seed the garment's
-/// colour model, and both models are refined a few times (two-class Gaussian
-/// classification); the largest region is kept.
-/// @throws std::invalid_argument on size mismatches or an image smaller than its border.
-inline Mask segment_by_colour(int width, int height, const std::vector<std::uint8_t>& rgb,
-                              const SegmentationSettings& s = {}) {
-  const std::size_t n = std::size_t(width) * std::size_t(height);
-  if (width <= 2 * s.border || height <= 2 * s.border || rgb.size() != 3 * n)
-    throw std::invalid_argument("abcm::init::segment_by_colour: bad image size");
-  auto on_border = [&](std::size_t p) {
-    const int u = int(p % std::size_t(width)), v = int(p / std::size_t(width));
-    return u < s.border || v < s.border || u >= width - s.border || v >= height - s.border;
-  };
-  Mask m;
-  m.width = width;
-  m.height = height;
-  m.data.assign(n, 0);
-  detail::ColourGaussian bg, fg;
-  detail::fit_colour(rgb, n, on_border, bg);
-  // seed: pixels more than 3 sigma (in every-channel average) from the background
-  for (std::size_t p = 0; p < n; ++p)
-    m.data[p] = bg.log_density(&rgb[3 * p]) + bg.log_norm < -13.5 ? 1 : 0;
-  for (int it = 0; it < s.colour_iterations; ++it) {
-    if (!detail::fit_colour(
-            rgb, n, [&](std::size_t p) { return m.data[p] != 0; }, fg))
-      break;
-    detail::fit_colour(
-        rgb, n, [&](std::size_t p) { return m.data[p] == 0; }, bg);
-    for (std::size_t p = 0; p < n; ++p)
-      m.data[p] = fg.log_density(&rgb[3 * p]) > bg.log_density(&rgb[3 * p]) ? 1 : 0;
   }
   keep_largest_region(m);
   return m;
