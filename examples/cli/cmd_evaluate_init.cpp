@@ -115,21 +115,9 @@ abcm::sim::ScenarioOptions<double> scene_options(const EvaluateState& state, int
   so.size = (i / 2) % 2 ? "adult" : "child";
   const bool adult = so.size == "adult";
   if (state.photo) {
-    so.background = abcm::sim::Background::Wood;
-    so.table_half_x = so.table_half_y = 3.0;  // a floor beyond the view
     const auto* c = kPhotoPalette[b][abcm::sim::detail::mix64(s * 977ULL) % 6];
-    so.garment_color = Eigen::Vector3d(c[0], c[1], c[2]);
-    abcm::sim::Intrinsics<double> k;
-    k.width = 1280;
-    k.height = 1024;
-    k.fx = k.fy = state.photo_focal;
-    k.cx = 639.5;
-    k.cy = 511.5;
-    // a photograph from above, slightly tilted, from higher up for adult garments
-    so.camera =
-        abcm::sim::Camera<double>::look_at((adult ? 1.5 : 1.0) * Eigen::Vector3d(0, -0.12, 1.0),
-                                           Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0), k);
-    return so;
+    return abcm::sim::photo_scenario_options(so.size, Eigen::Vector3d(c[0], c[1], c[2]),
+                                             state.photo_focal);
   }
   so.background = b ? abcm::sim::Background::Multicolor : abcm::sim::Background::Black;
   if (adult)  // the same view from higher up, so an adult garment fits

@@ -21,20 +21,7 @@ struct WoodPhoto {
 
 WoodPhoto wood_photo(const std::string& category, const std::string& size, std::uint64_t seed,
                      const Eigen::Vector3d& colour) {
-  abcm::sim::ScenarioOptions<double> so;
-  so.size = size;
-  so.background = abcm::sim::Background::Wood;
-  so.table_half_x = so.table_half_y = 3.0;
-  so.garment_color = colour;
-  abcm::sim::Intrinsics<double> k;
-  k.width = 1280;
-  k.height = 1024;
-  k.fx = k.fy = 1100;
-  k.cx = 639.5;
-  k.cy = 511.5;
-  so.camera = abcm::sim::Camera<double>::look_at(
-      (size == "adult" ? 1.5 : 1.0) * Eigen::Vector3d(0, -0.12, 1.0), Eigen::Vector3d::Zero(),
-      Eigen::Vector3d(0, 1, 0), k);
+  const auto so = abcm::sim::photo_scenario_options(size, colour);
   abcm::sim::Scenario<double> scene(category, "flat", seed, so);
   auto frame = scene.render();
   abcm::sim::apply_photo_lighting<double>(frame.color, frame.label, seed);

@@ -48,6 +48,12 @@ TEST_CASE("wooden floor: boards of several tones with dark gaps", "[sim]") {
   CHECK(dark / n < 0.1);
   CHECK(tones.size() >= 5);
   CHECK(std::string(abcm::sim::background_name(abcm::sim::Background::Wood)) == "wood");
+  const auto photo = abcm::sim::photo_scenario_options<double>("adult", {0.5, 0.5, 0.5});
+  CHECK(photo.background == abcm::sim::Background::Wood);
+  CHECK(photo.camera.intrinsics.width == 1280);
+  CHECK(photo.camera.translation.z() == Approx(1.5));
+  CHECK_THROWS_AS(abcm::sim::photo_scenario_options<double>("child", {0.5, 0.5, 0.5}, 0.0),
+                  std::invalid_argument);
 }
 
 TEST_CASE("photo lighting: contact shadow beside the garment, darker corners", "[sim]") {

@@ -14,12 +14,42 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "image.hpp"
 #include "renderer.hpp"
+#include "scenario.hpp"
 
 namespace abcm::sim {
+
+/// @brief Scenario options of a colour photograph of a garment of `colour` (RGB in [0, 1]) on a
+/// wooden floor (Background::Wood, larger than the view): 1280 x 1024 pixels, focal length
+/// `focal` pixels, seen from 1.0 m above the floor for size "child" and 1.5 m for "adult",
+/// slightly tilted. Render with Scenario(category, "flat", seed, options), then
+/// apply_photo_lighting(). @throws std::invalid_argument for a focal length <= 0.
+template <class Scalar>
+ScenarioOptions<Scalar> photo_scenario_options(const std::string& size, const Vec3<Scalar>& colour,
+                                               Scalar focal = Scalar(1100)) {
+  if (!(focal > Scalar(0)))
+    throw std::invalid_argument("abcm::sim::photo_scenario_options: focal length must be > 0");
+  ScenarioOptions<Scalar> so;
+  so.size = size;
+  so.background = Background::Wood;
+  so.table_half_x = so.table_half_y = Scalar(3);
+  so.garment_color = colour;
+  Intrinsics<Scalar> k;
+  k.width = 1280;
+  k.height = 1024;
+  k.fx = k.fy = focal;
+  k.cx = Scalar(639.5);
+  k.cy = Scalar(511.5);
+  const Scalar height = size == "adult" ? Scalar(1.5) : Scalar(1);
+  so.camera = Camera<Scalar>::look_at(height * Vec3<Scalar>(Scalar(0), Scalar(-0.12), Scalar(1)),
+                                      Vec3<Scalar>::Zero(),
+                                      Vec3<Scalar>(Scalar(0), Scalar(1), Scalar(0)), k);
+  return so;
+}
 
 /// @brief The random photograph conditions of apply_photo_lighting(); each is drawn per image
 /// (deterministic from the seed) up to the amount given here.
