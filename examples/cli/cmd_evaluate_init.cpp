@@ -98,13 +98,15 @@ const double kPhotoPalette[2][6][3] = {{{0.08, 0.09, 0.12},
                                         {0.64, 0.72, 0.85},
                                         {0.66, 0.60, 0.46}}};
 
-/// True when a garment pixel of `label` lies on the image border.
-bool garment_on_border(const abcm::sim::LabelImage& label) {
-  const Index W = label.width, H = label.height;
-  for (Index v = 0; v < H; ++v)
-    for (Index u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : std::max<Index>(1, W - 1))
-      if (label.data[std::size_t(v * W + u)] == abcm::sim::kLabelGarment) return true;
-  return false;
+/// The garment pixels of a simulated label image.
+abcm::init::Mask garment_mask(const abcm::sim::LabelImage& label) {
+  abcm::init::Mask m;
+  m.width = int(label.width);
+  m.height = int(label.height);
+  m.data.resize(label.data.size());
+  for (std::size_t p = 0; p < m.data.size(); ++p)
+    m.data[p] = label.data[p] == abcm::sim::kLabelGarment ? 1 : 0;
+  return m;
 }
 
 /// The scenario options of scene `i` (seed `s`) of the run.
@@ -174,7 +176,7 @@ int run_evaluate_init(EvaluateState& state) {
         so = scene_options(state, i, s);
         scene_ptr = std::make_unique<abcm::sim::Scenario<double>>(categories[ci], "flat", s, so);
         frame = scene_ptr->render();
-        const bool cut = garment_on_border(frame.label);
+        const bool cut = abcm::init::touches_border(garment_mask(frame.label));
         if (!cut || state.allow_cut || attempt == 19) {
           kept_cut += cut ? 1 : 0;
           break;
@@ -221,16 +223,8 @@ int run_evaluate_init(EvaluateState& state) {
         continue;
       }
       segmentation_ran = r.segmentation;
-      abcm::init::Mask truth_mask;
-      truth_mask.width = W;
-      truth_mask.height = H;
-      truth_mask.data.resize(frame.label.data.size());
-      for (std::size_t p = 0; p < truth_mask.data.size(); ++p)
-        truth_mask.data[p] = frame.label.data[p] == abcm::sim::kLabelGarment ? 1 : 0;
-      bool cut = false;  // the garment touches the image border
-      for (int v = 0; v < H; ++v)
-        for (int u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : W - 1)
-          cut = cut || truth_mask.data[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+      const abcm::init::Mask truth_mask = garment_mask(frame.label);
+      const bool cut = abcm::init::touches_border(truth_mask);  // the garment reaches the border
       Condition& c = cond[b];
       c.cut += cut ? 1 : 0;
       const double iou = abcm::init::mask_iou(r.mask, truth_mask);

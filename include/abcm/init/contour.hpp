@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -80,6 +81,16 @@ std::size_t keep_heaviest_region(Mask& mask, Weight weight) {
   return best ? size[best] : 0;
 }
 }  // namespace detail
+
+/// @brief True when a foreground pixel of `mask` lies on the image border (the first or last
+/// row or column): a garment there is probably cut by the image.
+inline bool touches_border(const Mask& mask) {
+  for (int v = 0; v < mask.height; ++v)
+    for (int u = 0; u < mask.width;
+         u += (v == 0 || v == mask.height - 1) ? 1 : std::max(1, mask.width - 1))
+      if (mask.at(u, v)) return true;
+  return false;
+}
 
 /// @brief Keeps only the largest 4-connected foreground region of `mask` (in place);
 /// returns its pixel count (0 if the mask is empty).

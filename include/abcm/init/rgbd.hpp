@@ -302,12 +302,7 @@ RgbdInitialisation<Scalar> initialise_rgbd(const RgbdFrame<Depth>& frame,
       out.segmentation = "grabcut";
     }
   }
-  for (int v = 0; v < H && !out.touches_border; ++v)
-    for (int u = 0; u < W; u += (v == 0 || v == H - 1) ? 1 : std::max(1, W - 1))
-      if (out.mask.at(u, v)) {
-        out.touches_border = true;
-        break;
-      }
+  out.touches_border = touches_border(out.mask);
   const Eigen::Matrix2Xd boundary = trace_boundary(out.mask);
   if (boundary.cols() < 10)
     throw std::runtime_error("abcm::init::initialise_rgbd: no garment found in the image");
