@@ -77,6 +77,10 @@ inline void declare_tracker_options(Options& p, TrackerEdits& edits) {
                  "largest ICP rotation in one frame (rad)", 0.0, 3.1416);
   tracker_option(p, edits, "voronoi", &S::use_voronoi, "run the Voronoi step");
   tracker_option(p, edits, "voronoi-gain", &S::voronoi_gain, "Voronoi step gain", 0.0, 1.0);
+  tracker_option(p, edits, "voronoi-shell", &S::voronoi_shell,
+                 "only edge points this close (m) to a region's nearest one pull its model point "
+                 "(0: the whole region)",
+                 0.0, 1.0);
   tracker_option(p, edits, "free-space-margin", &S::free_space_margin,
                  "free-space step: seen-through margin (m; 0: off)", 0.0, 1.0);
   tracker_option(p, edits, "free-space-gain", &S::free_space_gain,

@@ -212,6 +212,9 @@ class TrackerNode {
     auto settings = cli::tracker_settings(cam);
     settings.edges.threads = p_.threads;
     tracker_.emplace(settings);
+    // the fixed frame is the table's (z up): a gripper takes the cloth from above and
+    // pinches the layer facing it, as in abcm track --grasp known
+    grasp_settings_ = cli::grasp_from_above();
     grasp_settings_.radius = p_.grasp_radius;
     grasp_settings_.carry_length = p_.grasp_carry;
     std::vector<std::string> names;

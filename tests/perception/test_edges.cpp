@@ -225,6 +225,50 @@ TEST_CASE("edges: near the table the contour lies on the step, normal edges stra
   CHECK(labelled == contour.edge_count());
 }
 
+TEST_CASE("edges: a contour edge's point lies on the step, not half a pixel inside the cloth",
+          "[perception][edges]") {
+  // The 4 mm cloth disc (radius 0.1 m): the last pixel of the cloth is on average half a
+  // pixel (about 1 mm at 1 m) inside its outline; edge_point() moves contour edges half way
+  // toward their neighbours beyond the step, along the table, keeping their height.
+  const auto xyz = flat_disc_scene();
+  const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
+  ap::EdgeDetectorSettings<float> s;
+  s.use_table = true;
+  s.table = {Eigen::Vector3f(0, 0, float(kDiscTable)), Eigen::Vector3f::UnitZ(), 0.f};
+  ap::EdgeDetector<float> det(s);
+  det.detect(cloud, {});
+  double at_pixel = 0, on_step = 0, height_change = 0;
+  int n = 0;
+  for (std::size_t e = 0; e < det.edge_count(); ++e) {
+    const int i = det.edges()[e];
+    if (!(det.label(i) & ap::kContourEdge)) continue;
+    const Eigen::Vector3f p = det.point(i), q = det.edge_point(i);
+    at_pixel += std::hypot(double(p(0)), double(p(1))) - 0.1;  // signed: < 0 inside
+    on_step += std::hypot(double(q(0)), double(q(1))) - 0.1;
+    height_change = std::max(height_change, double(std::abs(q(2) - p(2))));
+    ++n;
+  }
+  REQUIRE(n > 250);
+  at_pixel /= n;
+  on_step /= n;
+  INFO("mean signed radial offset: pixel " << at_pixel << " m, edge point " << on_step << " m");
+  // inside the cloth; the depth smoothing adds to the half pixel: the box filter lowers the
+  // last pixel of the cloth below the contour height, so the contour is often one further in
+  CHECK(at_pixel < -0.0005);
+  // nearer the step by up to half a pixel (0.95 mm at 1 m; less where the outline runs
+  // diagonally and two neighbours lie beyond it), never beyond it on average
+  CHECK(on_step - at_pixel > 0.0006);
+  CHECK(on_step - at_pixel < 0.001);
+  CHECK(on_step < 0.0);
+  CHECK(height_change < 1e-4);  // the camera looks along the table normal
+  // off: the pixel's point
+  s.subpixel_contour = false;
+  ap::EdgeDetector<float> plain(s);
+  plain.detect(cloud, {});
+  const int i = plain.edges()[0];
+  CHECK(plain.edge_point(i) == plain.point(i));
+}
+
 TEST_CASE("edges: clouds full of NaN give no edges and no NaN normals counted",
           "[perception][edges]") {
   Eigen::Matrix<float, 3, Eigen::Dynamic> xyz(3, 640 * 480);

@@ -137,6 +137,37 @@ TEMPLATE_TEST_CASE("the Voronoi step moves model points toward the edges", "[per
   CHECK(ap::voronoi_step<S>(m2, abcm::Points3<S>(3, 0), S(1), ws) == 0);
 }
 
+TEMPLATE_TEST_CASE("the Voronoi shell: only a region's nearest edge points pull its point",
+                   "[perception][voronoi]", float, double) {
+  // The fold of a flat opening: its model point (0) sees the rim's edge point beside it and
+  // the outline of the cloth running on from the rim into the garment (+y) for 2 cm, on one
+  // side only. The region's centroid lies 1 cm into the garment; the nearest shell does not.
+  using S = TestType;
+  using V = Eigen::Matrix<S, 3, 1>;
+  abcm::Points3<S> model(3, 2);
+  model.col(0) = V::Zero();
+  model.col(1) = V(S(0.1), S(0), S(0));
+  abcm::Points3<S> edges(3, 21);
+  for (int k = 0; k <= 20; ++k)
+    edges.col(k) = V(S(-0.001), S(0.001) * S(k), S(0));
+  ap::VoronoiWorkspace<S> ws;
+  abcm::Points3<S> whole = model, shell = model;
+  CHECK(ap::voronoi_step<S>(whole, edges, S(1), ws, S(0.025)) == 1);
+  CHECK(double(whole(1, 0)) == Approx(0.010).margin(1e-6));  // pulled 1 cm into the garment
+  CHECK(ap::voronoi_step<S>(shell, edges, S(1), ws, S(0.025), S(0.002)) == 1);
+  // the edge points within 2 mm of the nearest one (at 1 mm): y = 0, 1, 2 mm
+  CHECK(double(shell(0, 0)) == Approx(-0.001).margin(1e-6));
+  CHECK(double(shell(1, 0)) == Approx(0.001).margin(1e-6));
+  CHECK(shell.col(1) == model.col(1));
+  // the shell never takes edges beyond max_distance, and NaN edges are skipped
+  edges.col(0).setConstant(std::numeric_limits<S>::quiet_NaN());
+  abcm::Points3<S> far = model;
+  CHECK(ap::voronoi_step<S>(far, edges, S(1), ws, S(0.0005), S(0.002)) == 0);
+  CHECK(far == model);
+  CHECK(ap::voronoi_step<S>(far, edges, S(1), ws, S(0.025), S(0.002)) == 1);
+  CHECK(far.allFinite());
+}
+
 TEST_CASE("boundary error: mean of the two directed mean distances", "[perception][metrics]") {
   const auto a = circle(64, 0.10, Eigen::Vector3d::Zero());
   const auto b = circle(64, 0.11, Eigen::Vector3d::Zero());

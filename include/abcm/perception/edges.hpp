@@ -88,6 +88,9 @@ struct EdgeDetectorSettings {
   /// Thin normal edges to one pixel: keep a pixel only where the normal angle is a local
   /// maximum across the edge (non-maximum suppression).
   bool thin_edges = true;
+  /// edge_point() of a contour edge lies on the step of the outline, not at the centre of
+  /// the last pixel of the cloth (half a pixel inside it).
+  bool subpixel_contour = true;
   int threads = 1;  ///< 1 or 2 (a persistent helper thread)
 };
 
@@ -246,6 +249,36 @@ class EdgeDetector {
   Vec3<Scalar> point(Index i) const {
     const std::size_t k = padded(i);
     return Vec3<Scalar>(Scalar(x_[k]), Scalar(y_[k]), Scalar(z_[k]));
+  }
+  /// @brief The position of the edge at edge pixel i: point(i), except for a contour edge
+  /// (kContourEdge, with `subpixel_contour`), where it is moved half way toward its
+  /// 4-neighbours below the contour height, along the table plane.
+  ///
+  /// The last pixel of the cloth lies on average half a pixel inside the step of its
+  /// outline (0.9 mm at 1 m with a Kinect): point(i) alone puts the rim of a flat opening
+  /// that far inside the garment in every frame. The step lies between the pixel and its
+  /// neighbours beyond it; the point keeps the cloth's height.
+  Vec3<Scalar> edge_point(Index i) const {
+    const std::size_t k = padded(i);
+    Eigen::Matrix<Real, 3, 1> p(x_[k], y_[k], z_[k]);
+    if (!settings_.subpixel_contour || !(labels_[std::size_t(i)] & kContourEdge) || !p.allFinite())
+      return p.template cast<Scalar>();
+    Eigen::Matrix<Real, 3, 1> step = Eigen::Matrix<Real, 3, 1>::Zero();
+    int count = 0;
+    const std::ptrdiff_t offsets[4] = {-1, 1, -padded_width_, padded_width_};
+    for (const std::ptrdiff_t o : offsets) {
+      const std::size_t j = std::size_t(std::ptrdiff_t(k) + o);
+      if (!(table_[j] & detail::kTableBelow)) continue;
+      const Eigen::Matrix<Real, 3, 1> q(x_[j], y_[j], z_[j]);
+      if (!q.allFinite()) continue;
+      step += q - p;
+      ++count;
+    }
+    if (count == 0) return p.template cast<Scalar>();
+    const Eigen::Map<const Eigen::Matrix<Real, 3, 1>> n(table_normal_);
+    step /= Real(count);
+    step -= n * n.dot(step);  // along the table: the cloth's height is kept
+    return (p + Real(0.5) * step).template cast<Scalar>();
   }
   /// Unit normal of pixel index i, oriented toward the camera (NaN when undefined).
   Vec3<Scalar> normal(Index i) const {

@@ -235,8 +235,11 @@ IcpResult<Scalar> reverse_icp(Eigen::Ref<Points3<Scalar>> model, const Eigen::Ma
 /// @brief Scratch buffers of voronoi_step() (reuse one per model to avoid allocation).
 template <class Scalar>
 struct VoronoiWorkspace {
-  Points3<Scalar> sums;     ///< per model point: sum of its edge points
-  std::vector<int> counts;  ///< per model point: number of its edge points
+  Points3<Scalar> sums;          ///< per model point: sum of its edge points
+  std::vector<int> counts;       ///< per model point: number of its edge points
+  std::vector<Scalar> nearest;   ///< per model point: its nearest edge point's distance (shell)
+  std::vector<Index> owner;      ///< per edge point: its model point (-1: none; shell)
+  std::vector<Scalar> distance;  ///< per edge point: its distance to that model point (shell)
 };
 
 /// @brief The Voronoi step (Sec. VII): every model point whose Voronoi region (the space
@@ -247,27 +250,56 @@ struct VoronoiWorkspace {
 /// @param gain in [0, 1]: 1 moves onto the centroid.
 /// @param max_distance edge points farther than this from their model point are ignored
 ///        (<= 0: none ignored).
+/// @param shell not in the paper (<= 0: off, the paper's centroid of the whole region): only
+///        the edge points of a region within `shell` (m) of the distance of its nearest one
+///        count. At the fold of a flat opening the region holds the outline of the cloth
+///        running on from the rim into the garment, up to `max_distance` away on one side
+///        only; its centroid pulls the fold into the garment every frame. The nearest shell
+///        of edge points is what the rim itself shows there.
 /// @return the number of model points moved.
 template <class Scalar, class DE>
 Index voronoi_step(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE>& edges,
-                   Scalar gain, VoronoiWorkspace<Scalar>& ws, Scalar max_distance = Scalar(0)) {
-  const Index n = model.cols();
-  if (n == 0 || edges.cols() == 0) return 0;
+                   Scalar gain, VoronoiWorkspace<Scalar>& ws, Scalar max_distance = Scalar(0),
+                   Scalar shell = Scalar(0)) {
+  const Index n = model.cols(), m = edges.cols();
+  if (n == 0 || m == 0) return 0;
   if (ws.sums.cols() < n) ws.sums.resize(3, n);
   if (Index(ws.counts.size()) < n) ws.counts.resize(std::size_t(n));
   ws.sums.leftCols(n).setZero();
   std::fill(ws.counts.begin(), ws.counts.begin() + n, 0);
   const Scalar max_d2 = max_distance > Scalar(0) ? max_distance * max_distance
                                                  : std::numeric_limits<Scalar>::infinity();
-  for (Index k = 0; k < edges.cols(); ++k) {
+  const bool use_shell = shell > Scalar(0);
+  if (use_shell) {
+    if (Index(ws.nearest.size()) < n) ws.nearest.resize(std::size_t(n));
+    if (Index(ws.owner.size()) < m) ws.owner.resize(std::size_t(m));
+    if (Index(ws.distance.size()) < m) ws.distance.resize(std::size_t(m));
+    std::fill(ws.nearest.begin(), ws.nearest.begin() + n, std::numeric_limits<Scalar>::infinity());
+  }
+  for (Index k = 0; k < m; ++k) {
     const Vec3<Scalar> e = edges.col(k).template cast<Scalar>();
+    if (use_shell) ws.owner[std::size_t(k)] = -1;
     if (!e.allFinite()) continue;
     Scalar d2;
     const Index i = detail::nearest_point(model, e, d2);
     if (i < 0 || !(d2 <= max_d2)) continue;
+    if (use_shell) {  // first pass: owners and each region's nearest distance
+      const Scalar d = std::sqrt(d2);
+      ws.owner[std::size_t(k)] = i;
+      ws.distance[std::size_t(k)] = d;
+      ws.nearest[std::size_t(i)] = std::min(ws.nearest[std::size_t(i)], d);
+      continue;
+    }
     ws.sums.col(i) += e;
     ++ws.counts[std::size_t(i)];
   }
+  if (use_shell)
+    for (Index k = 0; k < m; ++k) {
+      const Index i = ws.owner[std::size_t(k)];
+      if (i < 0 || ws.distance[std::size_t(k)] > ws.nearest[std::size_t(i)] + shell) continue;
+      ws.sums.col(i) += edges.col(k).template cast<Scalar>();
+      ++ws.counts[std::size_t(i)];
+    }
   Index moved = 0;
   for (Index i = 0; i < n; ++i) {
     const int c = ws.counts[std::size_t(i)];
@@ -282,9 +314,9 @@ Index voronoi_step(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE
 /// Same as voronoi_step() above with its own (allocating) workspace.
 template <class Scalar, class DE>
 Index voronoi_step(Eigen::Ref<Points3<Scalar>> model, const Eigen::MatrixBase<DE>& edges,
-                   Scalar gain, Scalar max_distance = Scalar(0)) {
+                   Scalar gain, Scalar max_distance = Scalar(0), Scalar shell = Scalar(0)) {
   VoronoiWorkspace<Scalar> ws;
-  return voronoi_step<Scalar>(model, edges, gain, ws, max_distance);
+  return voronoi_step<Scalar>(model, edges, gain, ws, max_distance, shell);
 }
 
 }  // namespace abcm::perception

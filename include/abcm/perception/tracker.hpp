@@ -94,6 +94,14 @@ struct TrackerSettings {
   int free_space_window = 2;             ///< half width (pixels) of the window checked
   bool use_voronoi = true;               ///< run the Voronoi step
   Scalar voronoi_gain = Scalar(0.5);     ///< Voronoi step gain in [0, 1]
+  /// Voronoi shell (m; not in the paper; 0: the paper's centroid of the whole region): only
+  /// the edge points of a model point's region within this distance of the nearest of them
+  /// pull it (voronoi_step()'s `shell`). At the folds of a flat opening the region also holds
+  /// the outline of the cloth running on into the garment, and its centroid walked the still
+  /// legs of `dress` 3.2-5.1 mm into the garment (1.8-2.3 mm with 4 mm, docs/tracking.md).
+  /// A thinner shell keeps a lifting layer's edges out of the region when the layer below it
+  /// is nearer, and the waist of `dress` did not open in the model (2 mm, one seed of four).
+  Scalar voronoi_shell = Scalar(0.004);
   /// Constant-velocity prediction: before the vision step every opening is shifted by the
   /// motion of its centre in the previous frame (times this factor; 0 = off). Off by
   /// default: with sensor noise it feeds every spurious motion of a still opening into the
@@ -239,6 +247,7 @@ class Tracker {
         !(s.occlusion_margin > Scalar(0)) || s.occlusion_min_points < 1 ||
         s.empty_grasp_frames < 0 || !(s.free_space_margin >= Scalar(0)) ||
         !(s.grasp_trust_length >= Scalar(0)) || !(s.table_contact >= Scalar(0)) ||
+        !(s.voronoi_shell >= Scalar(0)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
         s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
         s.foreign_edge_margin > 16 ||
@@ -260,6 +269,8 @@ class Tracker {
         views_[c].detector->set_settings(cameras_[c].edges);
     }
     edge_buffer_.resize(3, s.max_edge_points);
+    voronoi_.owner.resize(std::size_t(s.max_edge_points));  // the shell's per-edge buffers
+    voronoi_.distance.resize(std::size_t(s.max_edge_points));
     empty_runs_.reserve(4);  // grasp ids: no allocation per frame for up to four
     diag_.released_grasps.reserve(4);
   }
@@ -688,7 +699,8 @@ class Tracker {
     const bool keep_hidden = settings_.hidden_points_ignore_edges;
     if (backup_.cols() < P.cols()) backup_.resize(3, P.cols());
     backup_.leftCols(P.cols()) = P;
-    int moved = int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range));
+    int moved = int(voronoi_step<Scalar>(P, E, settings_.voronoi_gain, voronoi_, settings_.range,
+                                         settings_.voronoi_shell));
     if (keep_hidden)
       for (Index i = 0; i < P.cols(); ++i)
         if (visibility_[k][std::size_t(i)] == PointVisibility::Hidden &&
@@ -864,7 +876,7 @@ class Tracker {
   template <class DP>
   bool in_range_of(std::size_t c, const Eigen::MatrixBase<DP>& P, std::int32_t pixel, Scalar range2,
                    Vec3<Scalar>* out = nullptr) const {
-    const Vec3<Scalar> pc = views_[c].detector->point(pixel);
+    const Vec3<Scalar> pc = views_[c].detector->edge_point(pixel);
     if (!pc.allFinite()) return false;
     const Vec3<Scalar> q = to_model(c, pc);
     Scalar d2;
