@@ -98,9 +98,10 @@ void BM_ReverseIcp(benchmark::State& state) {
 BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
 
 // One tracker frame. Arg 0: the tracker of the paper as before (one camera, no mask, no
-// grasp, hidden points pulled like the others, no table support); 1: every part on (hand mask
-// and its edges skipped, visibility rule, the known grasp held and trusted, table support);
-// 2: the same with the second camera fused.
+// grasp, hidden points pulled like the others, no table support, the whole Voronoi region,
+// contour edges at their pixels); 1: every part on (hand mask and its edges skipped,
+// visibility rule, the known grasp held and trusted, table support, Voronoi shell, sub-pixel
+// contour edges); 2: the same with the second camera fused.
 void BM_TrackerFrame(benchmark::State& state) {
   auto& p = pants();
   using Cloud = ap::OrganizedCloud<double>;
@@ -113,6 +114,8 @@ void BM_TrackerFrame(benchmark::State& state) {
   if (mode == 0) {
     settings.hidden_points_ignore_edges = false;
     settings.table_support = false;
+    settings.voronoi_shell = 0.0;
+    settings.edges.subpixel_contour = false;
   }
   if (mode == 2) settings.more_cameras.push_back(abcm::cli::tracker_camera(p.scenario.camera(1)));
   ap::Tracker<double> tracker(settings);

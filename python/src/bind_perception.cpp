@@ -161,6 +161,8 @@ void bind_perception(py::module_& m) {
       .def_readwrite("use_icp", &Settings::use_icp)
       .def_readwrite("use_voronoi", &Settings::use_voronoi)
       .def_readwrite("voronoi_gain", &Settings::voronoi_gain)
+      .def_readwrite("voronoi_shell", &Settings::voronoi_shell,
+                     "only edge points this close (m) to a region's nearest one pull its point")
       .def_readwrite("prediction", &Settings::prediction)
       .def_readwrite("min_edge_points", &Settings::min_edge_points)
       .def_readwrite("max_edge_points", &Settings::max_edge_points)

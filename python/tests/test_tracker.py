@@ -45,6 +45,11 @@ def test_bad_clouds_and_masks_raise():
     s.voronoi_gain = 2.0
     with pytest.raises(ValueError, match="bad settings"):
         P.Tracker(s)
+    s = P.TrackerSettings()
+    assert s.voronoi_shell == pytest.approx(0.004)
+    s.voronoi_shell = -0.001
+    with pytest.raises(ValueError, match="bad settings"):
+        P.Tracker(s)
 
 
 def run_lift(frames, dtype, scenario="lift"):

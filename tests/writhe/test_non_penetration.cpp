@@ -226,3 +226,45 @@ TEST_CASE("garment: non-penetration on by default, off when unconstrained",
     CHECK((garment.last_non_penetration().crossings > 0) == constrained);
   }
 }
+
+TEST_CASE("garment: writhe recovery solves again while an opening is above its writhe bound",
+          "[writhe][uncoiling]") {
+  // An opening entangled at initialisation (the figure-eight, |Wr| well above d_Wr = 0.25)
+  // and a solve of 2 iterations: one solve leaves it above the bound; with the recovery
+  // passes the solve is run again and |Wr| comes lower. An opening under its bound is solved
+  // once either way.
+  abcm::GarmentGeometry<double> g;
+  g.category = abcm::GarmentCategory::Cap;
+  g.openings.push_back({"rim", figure_eight<double>(40, 0.02)});
+  g.center = Eigen::Vector3d(0, 0, 0.1);
+  g.branches.push_back(Points3<double>(Eigen::Vector3d(0, 0, 0.02)));
+  abcm::SolverSettings<double> settings;
+  settings.iterations = 2;
+  auto solved_writhe = [&](int passes, const Points3<double>& rim) {
+    abcm::GarmentGeometry<double> geometry = g;
+    geometry.openings[0].loop = rim;
+    abcm::GarmentParameters<double> p;
+    p.abcm.writhe_recovery_passes = passes;
+    abcm::Garment<double> garment(geometry, p);
+    garment.solve(settings);
+    return std::abs(abcm::writhe(Points3<double>(garment.opening_points(0))));
+  };
+  const Points3<double> rim = figure_eight<double>(40, 0.02);
+  const double start = std::abs(abcm::writhe(rim));
+  const double once = solved_writhe(0, rim), recovered = solved_writhe(3, rim);
+  INFO("|Wr| at the start " << start << ", one solve " << once << ", with recovery " << recovered);
+  REQUIRE(start > 0.5);
+  CHECK(once > 0.3);
+  CHECK(recovered < once - 0.05);
+  // under the bound: no pass, the same result as without recovery
+  Points3<double> ring(3, 40);
+  for (int k = 0; k < 40; ++k)
+    ring.col(k) << 0.1 * std::cos(2 * kPi * k / 40), 0.1 * std::sin(2 * kPi * k / 40),
+        0.01 * std::sin(6 * kPi * k / 40);
+  REQUIRE(std::abs(abcm::writhe(ring)) < 0.25);
+  CHECK(solved_writhe(0, ring) == solved_writhe(3, ring));
+  // bad settings are refused
+  abcm::GarmentParameters<double> bad;
+  bad.abcm.writhe_recovery_passes = -1;
+  CHECK_THROWS_AS(abcm::Garment<double>(g, bad), std::invalid_argument);
+}

@@ -57,6 +57,13 @@ struct AbcmParameters {
   /// The uncoiling policy (UncoilingPolicy) in a model's solve (Garment): the planarity is
   /// lowered while the chain is entangled (needs planarity and writhe).
   bool use_uncoiling = true;
+  /// Writhe recovery in a model's solve (Garment, not in the paper; 0 = off): while a chain
+  /// ends a solve with \f$ |Wr| > d_{Wr} + \f$ `writhe_recovery_margin`, the solve is run
+  /// again, at most this many times. A vision step that pulls the chain far from what its
+  /// constraints allow can leave it entangled after one solve (|Wr| 0.35 on the `cap` with
+  /// 50 % stretching); the next frame would start from there.
+  int writhe_recovery_passes = 2;
+  Scalar writhe_recovery_margin = Scalar(0.03);          ///< see writhe_recovery_passes
   ConstraintSettings<Scalar> distance_settings;          ///< strength / compliance of C1
   ConstraintSettings<Scalar> angle_settings;             ///< strength / compliance of C2
   ConstraintSettings<Scalar> min_distance_settings;      ///< strength / compliance of the guard
@@ -88,6 +95,8 @@ struct AbcmParameters {
     p.use_segment_distance = use_segment_distance;
     p.use_non_penetration = use_non_penetration;
     p.use_uncoiling = use_uncoiling;
+    p.writhe_recovery_passes = writhe_recovery_passes;
+    p.writhe_recovery_margin = Other(writhe_recovery_margin);
     p.segment_distance_settings = segment_distance_settings.template cast<Other>();
     p.non_penetration.between_chains = non_penetration.between_chains;
     p.non_penetration.backoff = Other(non_penetration.backoff);
@@ -141,7 +150,9 @@ void add_abcm_constraints(SolverT& solver, const ParticleStore<Scalar>& store,
   if (!(params.smoothness >= Scalar(0) && params.smoothness <= Scalar(1)) ||
       !(params.planarity >= Scalar(0) && params.planarity <= Scalar(1)) ||
       !(params.stretch_tolerance >= Scalar(0)) || !(params.min_distance_factor >= Scalar(0)) ||
-      !(params.max_writhe >= Scalar(0)) || !(params.segment_distance_factor >= Scalar(0)) ||
+      !(params.max_writhe >= Scalar(0)) || params.writhe_recovery_passes < 0 ||
+      !(params.writhe_recovery_margin >= Scalar(0)) ||
+      !(params.segment_distance_factor >= Scalar(0)) ||
       !(params.non_penetration.backoff > Scalar(0) && params.non_penetration.backoff < Scalar(1)))
     throw std::invalid_argument("abcm::add_abcm_constraints: k_s, k_Pl in [0,1], tolerances >= 0");
   const auto& x = store.positions();

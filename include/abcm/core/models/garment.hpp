@@ -358,19 +358,18 @@ class Garment {
   /// tracker) nor by any sweep of this one (NonPenetration::solve(); last_non_penetration()
   /// tells what it limited). With AbcmParameters::use_uncoiling an entangled opening
   /// (|Wr| above its writhe bound) runs with lowered planarity until it has uncoiled
-  /// (UncoilingPolicy).
+  /// (UncoilingPolicy). With AbcmParameters::writhe_recovery_passes, a solve that leaves an
+  /// opening above its writhe bound (plus `writhe_recovery_margin`) is run again, at most
+  /// that many times (the statistics are those of the last run).
   SolverStatistics<Scalar> solve(const SolverSettings<Scalar>& settings = {}) {
     if (params_.predict_skeleton) follow_openings();
-    const bool uncoil = uses_uncoiling();
-    if (uncoil)
-      for (auto& u : uncoiling_)
-        u.update(solver_, store_.positions());
-    const SolverStatistics<Scalar> stats = params_.abcm.use_non_penetration
-                                               ? guard_.solve(solver_, store_, settings)
-                                               : solver_.solve(store_, settings);
-    if (uncoil)
-      for (auto& u : uncoiling_)
-        u.update(solver_, store_.positions());
+    SolverStatistics<Scalar> stats = solve_constraints(settings);
+    NonPenetrationReport report = guard_.last_report();
+    for (int pass = 0; pass < params_.abcm.writhe_recovery_passes && above_writhe_bound(); ++pass) {
+      stats = solve_constraints(settings);
+      if (params_.abcm.use_non_penetration) report += guard_.last_report();
+    }
+    non_penetration_report_ = report;
     reference_ = store_.positions();
     return stats;
   }
@@ -382,8 +381,8 @@ class Garment {
     reference_ = store_.positions();
     guard_.reset(store_.positions());
   }
-  /// What the non-penetration limited in the last solve().
-  const NonPenetrationReport& last_non_penetration() const { return guard_.last_report(); }
+  /// What the non-penetration limited in the last solve() (its writhe recovery passes included).
+  const NonPenetrationReport& last_non_penetration() const { return non_penetration_report_; }
   /// True while opening `k` is entangled and runs with lowered planarity (use_uncoiling).
   bool uncoiling(Index k) const {
     return uses_uncoiling() && uncoiling_.at(std::size_t(k)).entangled();
@@ -676,6 +675,29 @@ class Garment {
   std::vector<GarmentOpening> openings_;
   Skeleton skeleton_;
   std::vector<Attachment> attachments_;
+  // One solver call (with the non-penetration and the uncoiling policy when they are on).
+  SolverStatistics<Scalar> solve_constraints(const SolverSettings<Scalar>& settings) {
+    const bool uncoil = uses_uncoiling();
+    if (uncoil)
+      for (auto& u : uncoiling_)
+        u.update(solver_, store_.positions());
+    const SolverStatistics<Scalar> stats = params_.abcm.use_non_penetration
+                                               ? guard_.solve(solver_, store_, settings)
+                                               : solver_.solve(store_, settings);
+    if (uncoil)
+      for (auto& u : uncoiling_)
+        u.update(solver_, store_.positions());
+    return stats;
+  }
+  // Does an opening with a writhe constraint exceed its bound by more than the recovery margin?
+  bool above_writhe_bound() const {
+    if (!params_.abcm.use_writhe) return false;
+    using std::abs;
+    const Scalar bound = params_.abcm.max_writhe + params_.abcm.writhe_recovery_margin;
+    for (Index k = 0; k < Index(openings_.size()); ++k)
+      if (abs(writhe(opening_points(k))) > bound) return true;
+    return false;
+  }
   bool uses_uncoiling() const {
     return params_.abcm.use_uncoiling && params_.abcm.use_planarity && params_.abcm.use_writhe;
   }
@@ -686,6 +708,7 @@ class Garment {
   Points3<Scalar> rest_;                // positions the constraints were built from (for cast())
   NonPenetration<Scalar> guard_;
   std::vector<UncoilingPolicy<Scalar>> uncoiling_;  // one per opening
+  NonPenetrationReport non_penetration_report_;     // of the last solve()
 };
 
 /// Double-precision garment.
