@@ -229,44 +229,71 @@ TEST_CASE("edges: a contour edge's point lies on the step, not half a pixel insi
           "[perception][edges]") {
   // The 4 mm cloth disc (radius 0.1 m): the last pixel of the cloth is on average half a
   // pixel (about 1 mm at 1 m) inside its outline; edge_point() moves contour edges half way
-  // toward their neighbours beyond the step, along the table, keeping their height.
+  // toward their neighbours beyond the step, along the table, and gives them the height of
+  // the cloth two pixels inside (the depth smoothing lowers the outline's last pixels).
   const auto xyz = flat_disc_scene();
   const auto cloud = ap::OrganizedCloud<float>::from_packed(xyz, 640, 480);
   ap::EdgeDetectorSettings<float> s;
   s.use_table = true;
   s.table = {Eigen::Vector3f(0, 0, float(kDiscTable)), Eigen::Vector3f::UnitZ(), 0.f};
-  ap::EdgeDetector<float> det(s);
-  det.detect(cloud, {});
-  double at_pixel = 0, on_step = 0, height_change = 0;
-  int n = 0;
-  for (std::size_t e = 0; e < det.edge_count(); ++e) {
-    const int i = det.edges()[e];
-    if (!(det.label(i) & ap::kContourEdge)) continue;
-    const Eigen::Vector3f p = det.point(i), q = det.edge_point(i);
-    at_pixel += std::hypot(double(p(0)), double(p(1))) - 0.1;  // signed: < 0 inside
-    on_step += std::hypot(double(q(0)), double(q(1))) - 0.1;
-    height_change = std::max(height_change, double(std::abs(q(2) - p(2))));
-    ++n;
-  }
-  REQUIRE(n > 250);
-  at_pixel /= n;
-  on_step /= n;
-  INFO("mean signed radial offset: pixel " << at_pixel << " m, edge point " << on_step << " m");
+  struct Offsets {
+    double at_pixel = 0, on_step = 0;          // mean signed radial offsets (< 0: inside)
+    double height_pixel = 0, height_edge = 0;  // mean heights above the table
+    int n = 0;
+  };
+  auto measure = [&](const ap::EdgeDetectorSettings<float>& settings) {
+    ap::EdgeDetector<float> det(settings);
+    det.detect(cloud, {});
+    Offsets o;
+    for (std::size_t e = 0; e < det.edge_count(); ++e) {
+      const int i = det.edges()[e];
+      if (!(det.label(i) & ap::kContourEdge)) continue;
+      const Eigen::Vector3f p = det.point(i), q = det.edge_point(i);
+      o.at_pixel += std::hypot(double(p(0)), double(p(1))) - 0.1;
+      o.on_step += std::hypot(double(q(0)), double(q(1))) - 0.1;
+      o.height_pixel += kDiscTable - double(p(2));
+      o.height_edge += kDiscTable - double(q(2));
+      ++o.n;
+    }
+    if (o.n > 0) {
+      o.at_pixel /= o.n;
+      o.on_step /= o.n;
+      o.height_pixel /= o.n;
+      o.height_edge /= o.n;
+    }
+    return o;
+  };
+  const Offsets o = measure(s);
+  INFO("mean signed radial offset: pixel " << o.at_pixel << " m, edge point " << o.on_step
+                                           << " m; heights " << o.height_pixel << " / "
+                                           << o.height_edge << " m");
+  REQUIRE(o.n > 250);
   // inside the cloth; the depth smoothing adds to the half pixel: the box filter lowers the
   // last pixel of the cloth below the contour height, so the contour is often one further in
-  CHECK(at_pixel < -0.0005);
+  CHECK(o.at_pixel < -0.0005);
   // nearer the step by up to half a pixel (0.95 mm at 1 m; less where the outline runs
   // diagonally and two neighbours lie beyond it), never beyond it on average
-  CHECK(on_step - at_pixel > 0.0006);
-  CHECK(on_step - at_pixel < 0.001);
-  CHECK(on_step < 0.0);
-  CHECK(height_change < 1e-4);  // the camera looks along the table normal
+  CHECK(o.on_step - o.at_pixel > 0.0006);
+  CHECK(o.on_step - o.at_pixel < 0.001);
+  CHECK(o.on_step < 0.0);
+  // the height: nearer the cloth's 4 mm, raised by at most contour_max_raise
+  CHECK(o.height_pixel < 0.0035);
+  CHECK(o.height_edge > o.height_pixel + 0.0003);
+  CHECK(o.height_edge < o.height_pixel + s.contour_max_raise + 1e-6);
+  CHECK(o.height_edge < 0.0042);
+  // without the raise the height is the pixel's own
+  s.contour_max_raise = 0.f;
+  const Offsets flat = measure(s);
+  CHECK(flat.height_edge == Approx(flat.height_pixel).margin(1e-6));
+  CHECK(flat.on_step == Approx(o.on_step).margin(1e-6));
   // off: the pixel's point
   s.subpixel_contour = false;
   ap::EdgeDetector<float> plain(s);
   plain.detect(cloud, {});
   const int i = plain.edges()[0];
   CHECK(plain.edge_point(i) == plain.point(i));
+  s.contour_max_raise = -1.f;
+  CHECK_THROWS_AS(ap::EdgeDetector<float>(s), std::invalid_argument);
 }
 
 TEST_CASE("edges: clouds full of NaN give no edges and no NaN normals counted",

@@ -91,6 +91,12 @@ struct EdgeDetectorSettings {
   /// edge_point() of a contour edge lies on the step of the outline, not at the centre of
   /// the last pixel of the cloth (half a pixel inside it).
   bool subpixel_contour = true;
+  /// With `subpixel_contour`: edge_point() of a contour edge takes the height of the cloth
+  /// two pixels inside the outline, raised by at most this (m; 0 = the pixel's own height).
+  /// The depth smoothing blends the outline's last pixels with the table: the top layer of a
+  /// flat leg was seen 1 mm low. The bound keeps a fold rising behind the outline from
+  /// lifting it (2.5 mm: the waist of `dress` was then seen lifted too early and opened late).
+  Scalar contour_max_raise = Scalar(0.0015);
   int threads = 1;  ///< 1 or 2 (a persistent helper thread)
 };
 
@@ -145,9 +151,10 @@ class EdgeDetector {
         throw std::invalid_argument(
             "abcm::perception::EdgeDetector: radii and thresholds must be > 0");
     if (s.max_step < 2 || s.max_step > 64 || s.threads < 1 || !(s.table_band >= Scalar(0)) ||
-        s.smoothing < 0 || s.smoothing > 16)
+        s.smoothing < 0 || s.smoothing > 16 || !(s.contour_max_raise >= Scalar(0)))
       throw std::invalid_argument(
-          "abcm::perception::EdgeDetector: max_step in [2,64], smoothing in [0,16], threads >= 1");
+          "abcm::perception::EdgeDetector: max_step in [2,64], smoothing in [0,16], threads >= "
+          "1, contour_max_raise >= 0");
     settings_ = s;
     // heights are measured toward the camera (the origin), whichever way the normal was given
     const Vec3<Scalar>& n = s.table.normal;
@@ -252,33 +259,50 @@ class EdgeDetector {
   }
   /// @brief The position of the edge at edge pixel i: point(i), except for a contour edge
   /// (kContourEdge, with `subpixel_contour`), where it is moved half way toward its
-  /// 4-neighbours below the contour height, along the table plane.
+  /// 4-neighbours below the contour height, along the table plane, and given the height of
+  /// the cloth two pixels inside the outline (raised by at most `contour_max_raise`).
   ///
   /// The last pixel of the cloth lies on average half a pixel inside the step of its
   /// outline (0.9 mm at 1 m with a Kinect): point(i) alone puts the rim of a flat opening
   /// that far inside the garment in every frame. The step lies between the pixel and its
-  /// neighbours beyond it; the point keeps the cloth's height.
+  /// neighbours beyond it.
   Vec3<Scalar> edge_point(Index i) const {
     const std::size_t k = padded(i);
     Eigen::Matrix<Real, 3, 1> p(x_[k], y_[k], z_[k]);
     if (!settings_.subpixel_contour || !(labels_[std::size_t(i)] & kContourEdge) || !p.allFinite())
       return p.template cast<Scalar>();
     Eigen::Matrix<Real, 3, 1> step = Eigen::Matrix<Real, 3, 1>::Zero();
-    int count = 0;
+    int count = 0, du = 0, dv = 0;
     const std::ptrdiff_t offsets[4] = {-1, 1, -padded_width_, padded_width_};
-    for (const std::ptrdiff_t o : offsets) {
-      const std::size_t j = std::size_t(std::ptrdiff_t(k) + o);
+    const int pu[4] = {-1, 1, 0, 0}, pv[4] = {0, 0, -1, 1};
+    for (int a = 0; a < 4; ++a) {
+      const std::size_t j = std::size_t(std::ptrdiff_t(k) + offsets[a]);
       if (!(table_[j] & detail::kTableBelow)) continue;
       const Eigen::Matrix<Real, 3, 1> q(x_[j], y_[j], z_[j]);
       if (!q.allFinite()) continue;
       step += q - p;
+      du += pu[a];
+      dv += pv[a];
       ++count;
     }
     if (count == 0) return p.template cast<Scalar>();
-    const Eigen::Map<const Eigen::Matrix<Real, 3, 1>> n(table_normal_);
+    const Eigen::Map<const Eigen::Matrix<Real, 3, 1>> n(table_normal_), o(table_point_);
     step /= Real(count);
     step -= n * n.dot(step);  // along the table: the cloth's height is kept
-    return (p + Real(0.5) * step).template cast<Scalar>();
+    Eigen::Matrix<Real, 3, 1> e = p + Real(0.5) * step;
+    // the height: that of the cloth 2 pixels inside (the box filter of the depth blends the
+    // outline's last pixels with the table), raised by at most the contour height
+    const int u = int(i % Index(width_)), v = int(i / Index(width_));
+    const int ui = u - 2 * (du > 0) + 2 * (du < 0), vi = v - 2 * (dv > 0) + 2 * (dv < 0);
+    const Real max_raise = Real(settings_.contour_max_raise);
+    if (max_raise > Real(0) && (du != 0 || dv != 0) && ui >= 0 && vi >= 0 && ui < int(width_) &&
+        vi < int(height_)) {
+      const std::size_t j = padded(ui, vi);
+      const Eigen::Matrix<Real, 3, 1> q(x_[j], y_[j], z_[j]);
+      const Real raise = n.dot(q - o) - n.dot(p - o);
+      if (q.allFinite() && raise > Real(0)) e += n * std::min(raise, max_raise);
+    }
+    return e.template cast<Scalar>();
   }
   /// Unit normal of pixel index i, oriented toward the camera (NaN when undefined).
   Vec3<Scalar> normal(Index i) const {
