@@ -42,6 +42,16 @@ bool passes(const Points3<S>& a, const Points3<S>& b) {
   return false;
 }
 
+// A cap whose only opening is `rim` (its skeleton: the centre above it, one branch point).
+abcm::GarmentGeometry<double> cap_with_rim(const Points3<double>& rim) {
+  abcm::GarmentGeometry<double> g;
+  g.category = abcm::GarmentCategory::Cap;
+  g.openings.push_back({"rim", rim});
+  g.center = Eigen::Vector3d(0, 0, 0.1);
+  g.branches.push_back(Points3<double>(Eigen::Vector3d(0, 0, 0.02)));
+  return g;
+}
+
 // True when some pair of non-adjacent segments crosses on the way from `a` to `b` (brute force).
 template <class S>
 bool any_crossing(const Points3<S>& a, const Points3<S>& b) {
@@ -202,11 +212,7 @@ TEST_CASE("non-penetration: the way out of an entangled chain", "[writhe][non_pe
 
 TEST_CASE("garment: non-penetration on by default, off when unconstrained",
           "[writhe][non_penetration]") {
-  abcm::GarmentGeometry<double> g;
-  g.category = abcm::GarmentCategory::Cap;
-  g.openings.push_back({"rim", figure_eight<double>(40, 0.01)});
-  g.center = Eigen::Vector3d(0, 0, 0.1);
-  g.branches.push_back(Points3<double>(Eigen::Vector3d(0, 0, 0.02)));
+  const abcm::GarmentGeometry<double> g = cap_with_rim(figure_eight<double>(40, 0.01));
   for (bool constrained : {true, false}) {
     abcm::GarmentParameters<double> p;
     if (!constrained) {
@@ -233,19 +239,13 @@ TEST_CASE("garment: writhe recovery solves again while an opening is above its w
   // and a solve of 2 iterations: one solve leaves it above the bound; with the recovery
   // passes the solve is run again and |Wr| comes lower. An opening under its bound is solved
   // once either way.
-  abcm::GarmentGeometry<double> g;
-  g.category = abcm::GarmentCategory::Cap;
-  g.openings.push_back({"rim", figure_eight<double>(40, 0.02)});
-  g.center = Eigen::Vector3d(0, 0, 0.1);
-  g.branches.push_back(Points3<double>(Eigen::Vector3d(0, 0, 0.02)));
+  const abcm::GarmentGeometry<double> g = cap_with_rim(figure_eight<double>(40, 0.02));
   abcm::SolverSettings<double> settings;
   settings.iterations = 2;
   auto solved_writhe = [&](int passes, const Points3<double>& rim) {
-    abcm::GarmentGeometry<double> geometry = g;
-    geometry.openings[0].loop = rim;
     abcm::GarmentParameters<double> p;
     p.abcm.writhe_recovery_passes = passes;
-    abcm::Garment<double> garment(geometry, p);
+    abcm::Garment<double> garment(cap_with_rim(rim), p);
     garment.solve(settings);
     return std::abs(abcm::writhe(Points3<double>(garment.opening_points(0))));
   };
