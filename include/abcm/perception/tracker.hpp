@@ -98,7 +98,8 @@ struct TrackerSettings {
   /// the edge points of a model point's region within this distance of the nearest of them
   /// pull it (voronoi_step()'s `shell`). At the folds of a flat opening the region also holds
   /// the outline of the cloth running on into the garment, and its centroid walked the still
-  /// legs of `dress` 3.2-5.1 mm into the garment (1.8-2.3 mm with 4 mm and sub-pixel contours, docs/tracking.md).
+  /// legs of `dress` 3.2-5.1 mm into the garment (1.8-2.3 mm with 4 mm and the sub-pixel
+  /// contours, docs/tracking.md).
   /// A thinner shell keeps a lifting layer's edges out of the region when the layer below it
   /// is nearer, and the waist of `dress` did not open in the model (2 mm, one seed of four).
   Scalar voronoi_shell = Scalar(0.004);
