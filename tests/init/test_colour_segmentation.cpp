@@ -94,7 +94,8 @@ TEST_CASE("fill_holes and keep_strongest_region", "[init]") {
   // the bar reaches the top and bottom rows, the ring alone does not
   CHECK(abcm::init::touches_border(m));
   abcm::init::Mask ring_only = m;
-  for (int v = 0; v < 10; ++v) ring_only.data[std::size_t(v * m.width + 10)] = 0;
+  for (int v = 0; v < 10; ++v)
+    ring_only.data[std::size_t(v * m.width + 10)] = 0;
   CHECK_FALSE(abcm::init::touches_border(ring_only));
   // the larger ring (20 pixels) against the bar (10 pixels) that stands out 3 times as much
   std::vector<float> w(120, 1.0f);
