@@ -291,7 +291,7 @@ class EdgeDetector {
     step -= n * n.dot(step);  // along the table: the cloth's height is kept
     Eigen::Matrix<Real, 3, 1> e = p + Real(0.5) * step;
     // the height: that of the cloth 2 pixels inside (the box filter of the depth blends the
-    // outline's last pixels with the table), raised by at most the contour height
+    // outline's last pixels with the table), raised by at most contour_max_raise
     const int u = int(i % Index(width_)), v = int(i / Index(width_));
     const int ui = u - 2 * (du > 0) + 2 * (du < 0), vi = v - 2 * (dv > 0) + 2 * (dv < 0);
     const Real max_raise = Real(settings_.contour_max_raise);
