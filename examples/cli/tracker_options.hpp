@@ -89,6 +89,10 @@ inline void declare_tracker_options(Options& p, TrackerEdits& edits) {
                  "free-space step: half width of the window checked (pixels)", 0, 50);
   tracker_option(p, edits, "prediction", &S::prediction,
                  "constant-velocity prediction factor (0: off)", 0.0, 2.0);
+  tracker_option(p, edits, "min-in-view", &S::min_in_view_fraction,
+                 "a camera gives no edges to an opening with fewer than this fraction of its "
+                 "points in its image (0: off)",
+                 0.0, 1.0);
   tracker_option(p, edits, "min-edge-points", &S::min_edge_points,
                  "fewer edge points: the opening is not moved by vision", 0, 100000);
   tracker_option(p, edits, "max-edge-points", &S::max_edge_points,

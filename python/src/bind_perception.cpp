@@ -163,6 +163,8 @@ void bind_perception(py::module_& m) {
       .def_readwrite("voronoi_gain", &Settings::voronoi_gain)
       .def_readwrite("voronoi_shell", &Settings::voronoi_shell,
                      "only edge points this close (m) to a region's nearest one pull its point")
+      .def_readwrite("min_in_view_fraction", &Settings::min_in_view_fraction,
+                     "fewer of an opening's points in a camera's image: no edges from it")
       .def_readwrite("prediction", &Settings::prediction)
       .def_readwrite("min_edge_points", &Settings::min_edge_points)
       .def_readwrite("max_edge_points", &Settings::max_edge_points)
@@ -181,6 +183,8 @@ void bind_perception(py::module_& m) {
       .def_readonly("edge_points", &OD::edge_points)
       .def_readonly("occluded_points", &OD::occluded_points)
       .def_readonly("occluded", &OD::occluded, "not moved by vision (on-off occlusion)")
+      .def_readonly("out_of_view", &OD::out_of_view,
+                    "too few points in every camera's image: no edges (min_in_view_fraction)")
       .def_readonly("moved", &OD::moved)
       .def_readonly("icp_accepted", &OD::icp_accepted)
       .def_readonly("icp_rms_before", &OD::icp_rms_before)

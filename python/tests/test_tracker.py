@@ -50,6 +50,11 @@ def test_bad_clouds_and_masks_raise():
     s.voronoi_shell = -0.001
     with pytest.raises(ValueError, match="bad settings"):
         P.Tracker(s)
+    s = P.TrackerSettings()
+    assert s.min_in_view_fraction == pytest.approx(0.5)
+    s.min_in_view_fraction = 1.5
+    with pytest.raises(ValueError, match="bad settings"):
+        P.Tracker(s)
 
 
 def run_lift(frames, dtype, scenario="lift"):

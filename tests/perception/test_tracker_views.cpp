@@ -93,6 +93,43 @@ TEST_CASE("tracker: each model point is visible, hidden, in free space or unknow
   CHECK(all(run(-1.0), ap::PointVisibility::Unknown));  // behind the camera
 }
 
+TEST_CASE("tracker: an opening mostly outside the image takes no edges (out of view)",
+          "[perception][tracker][visibility]") {
+  // the rim centred at x = 0.66 m, 1 m away, runs out of the image at x = 0.61 m; the model,
+  // 2 cm to the left, has 38 % of its points in the image, on the cloth (Visible) and within
+  // `range` of the rim's visible part
+  const Xyz xyz =
+      abcm_test::render({{Eigen::Vector3d(0.66, 0, 1.0), Eigen::Vector3d::UnitZ(), 0.08, 0.16}},
+                        1.1, 640, 480)
+          .cast<double>();
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud cloud = Cloud::from_packed(xyz, 640, 480);
+  auto run = [&](double fraction, ap::OpeningDiagnostics<double>& od) {
+    auto g = rim_garment(0.08, Eigen::Vector3d(0.64, 0, 1.0));
+    const abcm::Points3<double> before = g.opening_points(0);
+    ap::TrackerSettings<double> s;
+    s.min_in_view_fraction = fraction;
+    ap::Tracker<double> t(s);
+    for (int f = 0; f < 3; ++f)
+      od = t.track(g, cloud).openings[0];
+    return (g.opening_points(0) - before).colwise().norm().maxCoeff();
+  };
+  ap::OpeningDiagnostics<double> od;
+  const double still = run(0.5, od);  // the default
+  CHECK(od.out_of_view);
+  CHECK(od.edge_points == 0);
+  CHECK_FALSE(od.moved);
+  CHECK(still < 1e-6);
+  const double pulled = run(0.0, od);  // off: the edges of the visible part pull it
+  CHECK_FALSE(od.out_of_view);
+  CHECK(od.edge_points >= 20);
+  CHECK(pulled > 0.005);
+  CHECK(run(0.3, od) > 0.005);  // 38 % in view is enough for a threshold of 30 %
+  ap::TrackerSettings<double> bad;
+  bad.min_in_view_fraction = 1.5;
+  CHECK_THROWS_AS(ap::Tracker<double>(bad), std::invalid_argument);
+}
+
 TEST_CASE("tracker: edges on the foreign mask (a hand) do not pull the model",
           "[perception][tracker][mask]") {
   const Eigen::Vector3d c(0.0, 0.0, 1.0), moved = c + Eigen::Vector3d(0.01, 0.0, 0.0);

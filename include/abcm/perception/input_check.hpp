@@ -146,7 +146,6 @@ class InputCheck {
     const bool same_size = previous_.size() == n;
     if (!same_size) previous_.assign(n, Scalar(0));
     bool frozen = same_size && has_previous_, any_valid = false;
-    IntrinsicsFit fit;
     double error = 0;
     int on_table = 0, scattered = 0;
     std::size_t i = 0;
@@ -168,7 +167,6 @@ class InputCheck {
                              (v + 1 < H && !valid(cloud_point<Scalar>(cloud, u, v + 1)))
                          ? 1
                          : 0;
-        fit.add(p, double(u), double(v));
         error += pixel_error(K, p, u, v);
         if (table && std::abs(table->signed_distance(p)) < Scalar(kTableDistance)) ++on_table;
       }
@@ -191,6 +189,12 @@ class InputCheck {
     }
     if (!(error / st.valid <= kReprojectionTolerance)) {
       st.faults |= kIntrinsicsMismatch;
+      IntrinsicsFit fit;  // only on a mismatch: the same samples once more
+      for (Index v = 0; v < H; v += sv)
+        for (Index u = 0; u < W; u += su) {
+          const Vec3<Scalar> p = cloud_point<Scalar>(cloud, u, v);
+          if (valid(p)) fit.add(p, double(u), double(v));
+        }
       st.usable = W == width_ && H == height_ && fit.solve(st.intrinsics) == nullptr &&
                   refit_error(cloud, st.intrinsics, su, sv) <= kReprojectionTolerance;
       if (!st.usable) return st;
@@ -217,7 +221,8 @@ class InputCheck {
                             Index u, Index v) {
     Scalar pu, pv;
     if (!K.project(p, pu, pv)) return 1e9;
-    return std::hypot(double(pu) - double(u), double(pv) - double(v));
+    const double du = double(pu) - double(u), dv = double(pv) - double(v);
+    return std::sqrt(du * du + dv * dv);  // not std::hypot: this runs on 3072 samples a frame
   }
 
   // Mean reprojection error of the valid samples with intrinsics K.

@@ -108,6 +108,13 @@ struct TrackerSettings {
   /// default: with sensor noise it feeds every spurious motion of a still opening into the
   /// next frame, and on the simulated scenes it did not pay for that on moving ones.
   Scalar prediction = Scalar(0);
+  /// Out of view (not in the paper; 0 = off): a camera gives no edge points to an opening of
+  /// which fewer than this fraction of the points project into its image. Edges within
+  /// `range` of a loop that runs out of the image belong to the cloth around it (the outline
+  /// of a leg cut by the image border); reverse ICP slid the still, unseen legs of an
+  /// adult-size pants 67 mm onto them (docs/tracking.md). Such an opening follows the
+  /// constraints, as an occluded one does (OpeningDiagnostics::out_of_view).
+  Scalar min_in_view_fraction = Scalar(0.5);
   int min_edge_points = 8;    ///< fewer edge points: the opening is not moved by vision
   int max_edge_points = 600;  ///< more: a regular subsample is used (bounds the cost)
   /// An object closer to the camera than a model point by more than this crosses its view ray.
@@ -162,9 +169,12 @@ struct TrackerSettings {
 /// @brief What the tracker did to one opening in one frame.
 template <class Scalar>
 struct OpeningDiagnostics {
-  int edge_points = 0;                ///< edge points within range (used by ICP and Voronoi)
-  int occluded_points = 0;            ///< model points whose view ray is crossed by another object
-  bool occluded = false;              ///< the opening was not moved by vision (on-off occlusion)
+  int edge_points = 0;      ///< edge points within range (used by ICP and Voronoi)
+  int occluded_points = 0;  ///< model points whose view ray is crossed by another object
+  bool occluded = false;    ///< the opening was not moved by vision (on-off occlusion)
+  /// Every camera used has fewer than TrackerSettings::min_in_view_fraction of the opening's
+  /// points in its image: no edge points, the opening follows the constraints.
+  bool out_of_view = false;
   bool moved = false;                 ///< vision moved the opening
   Scalar icp_rms_before = Scalar(0);  ///< RMS edge-to-model distance before ICP (m)
   Scalar icp_rms_after = Scalar(0);   ///< ... after ICP (m; = before when rejected)
@@ -249,6 +259,7 @@ class Tracker {
         s.empty_grasp_frames < 0 || !(s.free_space_margin >= Scalar(0)) ||
         !(s.grasp_trust_length >= Scalar(0)) || !(s.table_contact >= Scalar(0)) ||
         !(s.voronoi_shell >= Scalar(0)) ||
+        !(s.min_in_view_fraction >= Scalar(0) && s.min_in_view_fraction <= Scalar(1)) ||
         !(s.free_space_gain > Scalar(0) && s.free_space_gain <= Scalar(1)) ||
         s.free_space_window < 0 || s.free_space_window > 16 || !(s.visibility_margin > Scalar(0)) ||
         s.foreign_edge_margin > 16 ||
@@ -386,6 +397,7 @@ class Tracker {
     std::vector<PixelRect> rects;
     std::vector<char> occluded;
     std::vector<int> occluded_points;
+    std::vector<char> out_of_view;  // fewer than min_in_view_fraction of the points in the image
     std::vector<std::vector<PointVisibility>> visibility;
   };
 
@@ -407,6 +419,7 @@ class Tracker {
       view.rects.assign(n_open, PixelRect{});
       view.occluded.assign(n_open, 0);
       view.occluded_points.assign(n_open, 0);
+      view.out_of_view.assign(n_open, 0);
       size_all(view.visibility);
     }
     if (velocity_.cols() != Index(n_open)) {
@@ -510,7 +523,7 @@ class Tracker {
       const auto P = garment.opening(Index(k)).component.points(garment.store());
       Scalar umin = std::numeric_limits<Scalar>::infinity(), vmin = umin, umax = -umin,
              vmax = -umin, zmin = umin;
-      int in_front = 0;
+      int in_front = 0, in_image = 0;
       for (Index i = 0; i < P.cols(); ++i) {
         const Vec3<Scalar> pc = to_camera(c, P.col(i));
         Scalar u, v;
@@ -522,6 +535,7 @@ class Tracker {
         zmin = std::min(zmin, pc(2));
         int ui, vi;
         if (!pixel_in_image(u, v, W, H, 0, ui, vi)) continue;
+        ++in_image;
         Scalar zo = Scalar(CloudTraits<Cloud>::point(cloud, ui, vi)(2));
         if (!(std::abs(zo) < kMaxDepth)) zo = std::numeric_limits<Scalar>::quiet_NaN();  // no depth
         if (zo > Scalar(0)) {  // NaN (no depth) leaves the point Unknown
@@ -536,8 +550,10 @@ class Tracker {
       view.occluded_points[k] = in_front;
       view.occluded[k] = in_front >= settings_.occlusion_min_points &&
                          Scalar(in_front) >= settings_.occlusion_min_fraction * Scalar(P.cols());
+      view.out_of_view[k] = Scalar(in_image) < settings_.min_in_view_fraction * Scalar(P.cols());
       PixelRect r{};
-      if (!view.occluded[k] && zmin < std::numeric_limits<Scalar>::infinity()) {
+      if (!view.occluded[k] && !view.out_of_view[k] &&
+          zmin < std::numeric_limits<Scalar>::infinity()) {
         const Scalar margin = settings_.range * K.fx / zmin + Scalar(2);
         r.x0 = int(std::max(Scalar(0), std::floor(umin - margin)));
         r.y0 = int(std::max(Scalar(0), std::floor(vmin - margin)));
@@ -555,9 +571,11 @@ class Tracker {
     for (std::size_t k = 0; k < diag_.openings.size(); ++k) {
       OpeningDiagnostics<Scalar>& od = diag_.openings[k];
       od.occluded = diag_.cameras_used > 0;  // by every camera used
+      od.out_of_view = diag_.cameras_used > 0;
       for (const View& view : views_) {
         if (!view.usable) continue;
         od.occluded = od.occluded && view.occluded[k];
+        od.out_of_view = od.out_of_view && view.out_of_view[k];
         od.occluded_points += view.occluded_points[k];
       }
       if (od.occluded) ++diag_.occluded_openings;
@@ -640,29 +658,30 @@ class Tracker {
           if (mask[std::size_t(yy) * std::size_t(W) + std::size_t(xx)]) return false;
       return true;
     };
-    // first pass: count in range, to pick a regular subsample stride
+    // one test per edge pixel: those in range, (camera, pixel) in accepted_, then a regular
+    // subsample of them (stride) to at most max_edge_points
+    std::size_t pixels = 0;  // at most one edge per pixel: sized once per image size
+    for (const View& view : views_)
+      pixels += std::size_t(view.detector->width()) * std::size_t(view.detector->height());
+    if (accepted_.size() < pixels) accepted_.resize(pixels);
+    // the model's bounding box grown by `range`: most edges out of range fail on it
+    const Vec3<Scalar> lo = P.rowwise().minCoeff().array() - settings_.range,
+                       hi = P.rowwise().maxCoeff().array() + settings_.range;
     std::size_t in_range = 0;
     for (std::size_t c = 0; c < views_.size(); ++c) {
       if (!views_[c].usable || views_[c].occluded[k]) continue;
       const EdgeDetector<Scalar>& det = *views_[c].detector;
       const std::int32_t* px = det.edges(k);
       for (std::size_t e = 0, n = det.edge_count(k); e < n; ++e)
-        in_range += usable(c, px[e]) && in_range_of(c, P, px[e], range2) ? 1 : 0;
+        if (usable(c, px[e]) && in_range_of(c, P, lo, hi, px[e], range2))
+          accepted_[in_range++] = AcceptedEdge{std::uint32_t(c), px[e]};
     }
     const std::size_t cap = std::size_t(settings_.max_edge_points);
     const std::size_t stride = in_range > cap ? (in_range + cap - 1) / cap : 1;
-    std::size_t seen = 0;
     int m = 0;
-    for (std::size_t c = 0; c < views_.size() && m < settings_.max_edge_points; ++c) {
-      if (!views_[c].usable || views_[c].occluded[k]) continue;
-      const EdgeDetector<Scalar>& det = *views_[c].detector;
-      const std::int32_t* px = det.edges(k);
-      for (std::size_t e = 0, n = det.edge_count(k); e < n && m < settings_.max_edge_points; ++e) {
-        Vec3<Scalar> q;
-        if (!usable(c, px[e]) || !in_range_of(c, P, px[e], range2, &q)) continue;
-        if (seen++ % stride != 0) continue;
-        edge_buffer_.col(m++) = q;
-      }
+    for (std::size_t a = 0; a < in_range && m < settings_.max_edge_points; a += stride) {
+      const AcceptedEdge& ae = accepted_[a];
+      edge_buffer_.col(m++) = to_model(ae.camera, views_[ae.camera].detector->edge_point(ae.pixel));
     }
     return m;
   }
@@ -872,19 +891,18 @@ class Tracker {
     }
   }
 
-  // Is edge pixel `pixel` of camera c within `range` of a model point? Writes it in the
-  // model frame.
+  // Is edge pixel `pixel` of camera c within `range` of a model point (at its edge_point())?
+  // [lo, hi]: the box of the points P grown by `range` (a quick rejection).
   template <class DP>
-  bool in_range_of(std::size_t c, const Eigen::MatrixBase<DP>& P, std::int32_t pixel, Scalar range2,
-                   Vec3<Scalar>* out = nullptr) const {
+  bool in_range_of(std::size_t c, const Eigen::MatrixBase<DP>& P, const Vec3<Scalar>& lo,
+                   const Vec3<Scalar>& hi, std::int32_t pixel, Scalar range2) const {
     const Vec3<Scalar> pc = views_[c].detector->edge_point(pixel);
     if (!pc.allFinite()) return false;
     const Vec3<Scalar> q = to_model(c, pc);
-    Scalar d2;
-    detail::nearest_point(P, q, d2);
-    if (!(d2 <= range2)) return false;
-    if (out) *out = q;
-    return true;
+    if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return false;
+    for (Index i = 0; i < P.cols(); ++i)  // any model point within range will do
+      if ((P.col(i) - q).squaredNorm() <= range2) return true;
+    return false;
   }
 
   // Model frame -> camera c's frame, and back (the camera poses of the settings).
@@ -927,7 +945,12 @@ class Tracker {
   FrameDiagnostics<Scalar> diag_;
   Points3<Scalar> edge_buffer_, backup_;
   std::vector<char> resting_;  // per store point: it rests on the table (table_contact)
-  struct EmptyRun {            // release_empty_grasps(): one grasp id
+  struct AcceptedEdge {        // gather_edges(): an edge pixel in range, and its camera
+    std::uint32_t camera;
+    std::int32_t pixel;
+  };
+  std::vector<AcceptedEdge> accepted_;
+  struct EmptyRun {  // release_empty_grasps(): one grasp id
     int id;
     int held, through, seen;  // its points this frame: all, seen through, seen on the surface
     int frames;               // consecutive frames seen through
