@@ -148,4 +148,53 @@ BENCHMARK(BM_TrackerFrame)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The second camera, side by side: each iteration tracks the frame of BM_TrackerFrame/1 with
+// camera 0 alone and then with both cameras (as arg 2), so that both see the same machine
+// (sequential runs of those args drift by up to 1.4x on a shared machine). Counters: the
+// mean ms of each, camera 0's edge stage (input check, projection, edge pass), and what the
+// second camera adds in all and in its edge stage, in units of camera 0's edge stage.
+void BM_TrackerSecondCamera(benchmark::State& state) {
+  auto& p = pants();
+  using Cloud = ap::OrganizedCloud<double>;
+  const Cloud cloud =
+      Cloud::from_packed(p.frame.cloud.xyz, p.frame.cloud.width, p.frame.cloud.height);
+  const Cloud second =
+      Cloud::from_packed(p.second.cloud.xyz, p.second.cloud.width, p.second.cloud.height);
+  auto settings = abcm::cli::tracker_settings(p.scenario.camera());
+  ap::Tracker<double> one(settings);
+  settings.more_cameras.push_back(abcm::cli::tracker_camera(p.scenario.camera(1)));
+  ap::Tracker<double> two(settings);
+  abcm::Garment<double> g = *p.garment;
+  abcm::cli::follow_known_grasp(g, p.frame.truth);
+  const abcm::Points3<double> start = g.store().positions();
+  const ap::CameraFrame<Cloud> frames[2] = {{&cloud, p.mask.data()},
+                                            {&second, p.second_mask.data()}};
+  one.track(g, frames, 1);  // warm-up
+  g.store().positions() = start;
+  two.track(g, frames, 2);
+  double ms_one = 0, ms_two = 0, edges_one = 0, edges_two = 0;
+  for (auto _ : state) {
+    g.store().positions() = start;
+    one.reset();
+    const auto& d1 = one.track(g, frames, 1);
+    ms_one += d1.ms_total;
+    edges_one += d1.ms_edges;
+    g.store().positions() = start;
+    two.reset();
+    const auto& d2 = two.track(g, frames, 2);
+    ms_two += d2.ms_total;
+    edges_two += d2.ms_edges;
+  }
+  const double n = double(state.iterations());
+  state.counters["ms_one_camera"] = ms_one / n;
+  state.counters["ms_two_cameras"] = ms_two / n;
+  state.counters["ms_edges_camera0"] = edges_one / n;
+  state.counters["added_in_edge_passes"] = (ms_two - ms_one) / edges_one;
+  state.counters["added_edge_stage"] = (edges_two - edges_one) / edges_one;
+}
+BENCHMARK(BM_TrackerSecondCamera)
+    ->Name("BM_TrackerSecondCamera/pants")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
