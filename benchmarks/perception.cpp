@@ -39,6 +39,11 @@ struct PantsFrame {
     garment = std::make_unique<abcm::Garment<double>>(abcm::cli::garment_from_truth(
         frame.truth, abcm::cli::garment_parameters("constrained"), 32));
   }
+  /// The cloud of view 0 (`first`) or view 1, as the tracker takes it (a view, nothing copied).
+  ap::OrganizedCloud<double> cloud(bool first = true) const {
+    const auto& c = first ? frame.cloud : second.cloud;
+    return ap::OrganizedCloud<double>::from_packed(c.xyz, c.width, c.height);
+  }
 };
 PantsFrame& pants() {
   static PantsFrame p;
@@ -47,8 +52,7 @@ PantsFrame& pants() {
 
 void BM_EdgesRoi(benchmark::State& state) {
   auto& p = pants();
-  const auto cloud = ap::OrganizedCloud<double>::from_packed(p.frame.cloud.xyz, p.frame.cloud.width,
-                                                             p.frame.cloud.height);
+  const auto cloud = p.cloud();
   auto settings = abcm::cli::tracker_settings(p.scenario.camera());
   // regions of interest as the tracker computes them: the tracker's first step, then reuse
   ap::Tracker<double> tracker(settings);
@@ -97,6 +101,19 @@ void BM_ReverseIcp(benchmark::State& state) {
 }
 BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
 
+// One tracker frame of `g` from its positions `start`, with the tracker's history forgotten
+// (each iteration of the tracker benchmarks is the same frame).
+template <class Cloud>
+const ap::FrameDiagnostics<double>& track_from(ap::Tracker<double>& tracker,
+                                               abcm::Garment<double>& g,
+                                               const abcm::Points3<double>& start,
+                                               const ap::CameraFrame<Cloud>* frames,
+                                               std::size_t views) {
+  g.store().positions() = start;
+  tracker.reset();
+  return tracker.track(g, frames, views);
+}
+
 // One tracker frame. Arg 0: the tracker of the paper as before (one camera, no mask, no
 // grasp, hidden points pulled like the others, no table support, the whole Voronoi region,
 // contour edges at their pixels); 1: every part on (hand mask and its edges skipped,
@@ -105,10 +122,7 @@ BENCHMARK(BM_ReverseIcp)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicros
 void BM_TrackerFrame(benchmark::State& state) {
   auto& p = pants();
   using Cloud = ap::OrganizedCloud<double>;
-  const Cloud cloud =
-      Cloud::from_packed(p.frame.cloud.xyz, p.frame.cloud.width, p.frame.cloud.height);
-  const Cloud second =
-      Cloud::from_packed(p.second.cloud.xyz, p.second.cloud.width, p.second.cloud.height);
+  const Cloud cloud = p.cloud(), second = p.cloud(false);
   const int mode = int(state.range(0));
   auto settings = abcm::cli::tracker_settings(p.scenario.camera());
   if (mode == 0) {
@@ -128,9 +142,7 @@ void BM_TrackerFrame(benchmark::State& state) {
   tracker.track(g, frames, views);  // warm-up
   double edges = 0, solve = 0, registration = 0;
   for (auto _ : state) {
-    g.store().positions() = start;
-    tracker.reset();
-    const auto& d = tracker.track(g, frames, views);
+    const auto& d = track_from(tracker, g, start, frames, views);
     edges += d.ms_edges;
     registration += d.ms_registration;
     solve += d.ms_solve;
@@ -156,10 +168,7 @@ BENCHMARK(BM_TrackerFrame)
 void BM_TrackerSecondCamera(benchmark::State& state) {
   auto& p = pants();
   using Cloud = ap::OrganizedCloud<double>;
-  const Cloud cloud =
-      Cloud::from_packed(p.frame.cloud.xyz, p.frame.cloud.width, p.frame.cloud.height);
-  const Cloud second =
-      Cloud::from_packed(p.second.cloud.xyz, p.second.cloud.width, p.second.cloud.height);
+  const Cloud cloud = p.cloud(), second = p.cloud(false);
   auto settings = abcm::cli::tracker_settings(p.scenario.camera());
   ap::Tracker<double> one(settings);
   settings.more_cameras.push_back(abcm::cli::tracker_camera(p.scenario.camera(1)));
@@ -174,14 +183,10 @@ void BM_TrackerSecondCamera(benchmark::State& state) {
   two.track(g, frames, 2);
   double ms_one = 0, ms_two = 0, edges_one = 0, edges_two = 0;
   for (auto _ : state) {
-    g.store().positions() = start;
-    one.reset();
-    const auto& d1 = one.track(g, frames, 1);
+    const auto& d1 = track_from(one, g, start, frames, 1);
     ms_one += d1.ms_total;
     edges_one += d1.ms_edges;
-    g.store().positions() = start;
-    two.reset();
-    const auto& d2 = two.track(g, frames, 2);
+    const auto& d2 = track_from(two, g, start, frames, 2);
     ms_two += d2.ms_total;
     edges_two += d2.ms_edges;
   }
