@@ -3,6 +3,11 @@
 /// @brief `abcm demo`: tracks the openings of a pair of pants through the simulated `lift`
 /// scenario (Kinect noise), prints the progress per frame and draws the tracked openings
 /// against the truth and the relative opening size S over time.
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC 12 reports a moved-from std::variant inside io::Json as maybe uninitialized once
+// run_tracking() is inlined here (the false positive of cmd_dress.cpp)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <abcm/io/svg.hpp>
 #include <cstdio>
 #include <filesystem>

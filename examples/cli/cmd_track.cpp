@@ -142,6 +142,9 @@ int run_track(TrackState& state, const abcm::cli::Options& parser) {
                        "--camera or --cameras, not both");
     abcm::cli::require_one_of("--grasp", opt.grasp, {"known", "unknown"});
     abcm::cli::require(opt.grasp_settings.carry_length >= 0, "--grasp-carry >= 0");
+    abcm::cli::require_one_of("--cloth-prior", opt.cloth_prior, {"auto", "on", "off"});
+    abcm::cli::require(opt.cloth_prior != "on" || opt.grasp == "known",
+                       "--cloth-prior on needs --grasp known (the gripper's pose)");
     abcm::cli::check_world_options(opt);
     std::vector<abcm::cli::FrameMetrics> metrics;
     std::vector<std::string> names;
@@ -189,6 +192,10 @@ abcm::cli::RunFn setup_track(CLI::App& app) {
   p.value("--grasp-carry", opt.grasp_settings.carry_length,
           "with a known grasp, the cloth near the fingers moves with them, weighted "
           "exp(-d^2 / 2 L^2) (m; 0: off)");
+  p.value("--cloth-prior", opt.cloth_prior,
+          "auto (on with --grasp known), on, off: a cloth of the garment's template, fitted to "
+          "the model, held at the known grasp, predicts the rims each frame and is pulled "
+          "toward the tracked model");
   p.value("--out", state->out, "metrics.json (simulated) or result.json (recording)");
   p.value("--clouds", ro.clouds, "a recording: folder of organized PCD clouds (below)");
   p.value("--model", ro.model, "a recording: the model to start from (below)");

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,6 +74,12 @@ struct TrackOptions {
   /// sets its carry_length). The hand takes the cloth from above: it pinches the layer facing
   /// it (GraspSettings::facing, the table frame's z).
   GraspSettings<double> grasp_settings = grasp_from_above();
+  /// The physics prior (sim::ClothPrior: a cloth of the garment's template, fitted to the
+  /// model at frame 0, held at the known grasp, pulled toward the tracked model): "auto" (on
+  /// with `grasp` "known": it needs the gripper's pose), "on" (the same; an error without a
+  /// known grasp) or "off". `--cloth-prior`.
+  std::string cloth_prior = "auto";
+  sim::ClothPriorSettings<double> cloth_prior_settings;  ///< its parameters
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
   bool use_mask = true;
@@ -364,6 +371,22 @@ inline void follow_known_grasp(Garment<double>& garment, const sim::FrameTruth<d
   if (garment.holds(0)) garment.set_grasp_pose(0, pose);
 }
 
+/// @brief The physics prior of a run (TrackOptions::cloth_prior), fitted to the model at
+/// frame 0; none when off.
+/// @throws std::invalid_argument for "on" without a known grasp or an unknown value, and
+/// when the template does not fit the model (sim::ClothPrior).
+inline std::optional<sim::ClothPrior<double>> make_cloth_prior(const TrackOptions& opt,
+                                                               const Garment<double>& garment) {
+  if (opt.cloth_prior != "auto" && opt.cloth_prior != "on" && opt.cloth_prior != "off")
+    throw std::invalid_argument("unknown --cloth-prior '" + opt.cloth_prior + "' (auto, on, off)");
+  const bool known = opt.grasp == "known";
+  if (opt.cloth_prior == "on" && !known)
+    throw std::invalid_argument("--cloth-prior on needs --grasp known (the gripper's pose)");
+  if (opt.cloth_prior == "off" || !known) return std::nullopt;
+  const auto nominal = sim::load_shipped_template<double>(opt.category, opt.size);
+  return sim::ClothPrior<double>(nominal, garment, opt.cloth_prior_settings);
+}
+
 /// @brief The metrics of one opening in one frame: boundary error (perception::boundary_error,
 /// mm), S of model and truth (Eq. 26), writhe, what the tracker did (`d`) and the edge
 /// coverage of the true loop by `observed` edge points. `model`, `truth` and `observed` are in
@@ -480,9 +503,14 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     if (frame.truth.openings[k].entry) entry = int(k);
   std::vector<std::uint8_t> mask;
   const bool grasp_known = opt.grasp == "known";
+  std::optional<sim::ClothPrior<double>> prior = make_cloth_prior(opt, garment);
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
     if (grasp_known) follow_known_grasp(garment, frame.truth, opt.grasp_settings);
+    if (prior) {  // predict: the cloth follows the gripper, the model's rims follow the cloth
+      prior->advance({frame.truth.hand_rotation, frame.truth.hand}, frame.truth.grasped);
+      prior->pull(garment);
+    }
     const bool occl = occluded_frame(f, opt.occlusion);
     // the occluder covers the entry opening (the one the robot's arm would cross)
     std::size_t target = 0;
@@ -510,6 +538,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
                                                  : more_masks[v - 1].data()});
     const auto& cloud = clouds[0];
     const auto& d = tracker.track(garment, views.data(), views.size());
+    if (prior) prior->correct(garment);  // the cloth's rims toward what the tracker saw
     observer.detect(cloud, settings.intrinsics);
     observed.resize(3, Index(observer.edge_count()));
     for (std::size_t e = 0; e < observer.edge_count(); ++e)

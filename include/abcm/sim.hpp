@@ -7,6 +7,7 @@
 
 #include "sim/camera.hpp"
 #include "sim/cloth.hpp"
+#include "sim/cloth_prior.hpp"
 #include "sim/dressing_truth.hpp"
 #include "sim/dressing_world.hpp"
 #include "sim/garment_mesh.hpp"

@@ -15,8 +15,10 @@ namespace {
 // set that way); `show_hand` and `grasp` give the runs with the hand rendered.
 std::vector<double> run(const std::string& scenario, int frames, std::uint64_t seed,
                         abcm::cli::TrackSummary& summary, double occlusion = 0.0,
-                        bool show_hand = false, const std::string& grasp = "unknown") {
+                        bool show_hand = false, const std::string& grasp = "unknown",
+                        const std::string& cloth_prior = "auto") {
   abcm::cli::TrackOptions opt;
+  opt.cloth_prior = cloth_prior;
   opt.scenario = scenario;
   opt.frames = frames;
   opt.seed = seed;
@@ -119,18 +121,26 @@ TEST_CASE("simulated tracking: pants lying still recover from 30 % occluded fram
   CHECK(s.recovery_frames_max <= 5);
 }
 
-TEST_CASE("simulated tracking: lift with the hand rendered and its pose known keeps the legs",
-          "[perception][simulated]") {
-  abcm::cli::TrackSummary s;
-  const auto s_error = run("lift", 120, 1, s, 0.0, true, "known");
-  REQUIRE(s_error.size() == 3);
-  const auto& err = s.opening_error_mean;
-  INFO("waist " << err[0] << " mm, legs " << err[1] << " / " << err[2] << " mm; mean "
-                << s.error_mean << " mm");
-  // the legs lie still beside the hand and stay tracked; the lifted waist is the known miss
-  // (docs/tracking.md)
-  CHECK(err[1] < 7.0);
-  CHECK(err[2] < 7.0);
-  CHECK(s.error_mean < 30.0);
-  CHECK(s.error_max < 200.0);
+TEST_CASE(
+    "simulated tracking: lift with the hand's pose known tracks the waist with the cloth prior",
+    "[perception][simulated]") {
+  abcm::cli::TrackSummary with, without;
+  run("lift", 120, 1, with, 0.0, true, "known");  // --cloth-prior auto: on with a known grasp
+  run("lift", 120, 1, without, 0.0, true, "known", "off");
+  const auto& a = with.opening_error_mean;
+  const auto& b = without.opening_error_mean;
+  INFO("with the prior: waist " << a[0] << " mm, legs " << a[1] << " / " << a[2] << " mm, mean "
+                                << with.error_mean << " mm; without: waist " << b[0] << " mm, mean "
+                                << without.error_mean << " mm");
+  // the hanging waist: 7.4 mm with the prior, 28.5 mm (lost) without (seed 1)
+  CHECK(a[0] < 12.0);
+  CHECK(with.lost_openings == 0);
+  CHECK(with.error_mean < 6.0);
+  CHECK(a[0] < 0.5 * b[0]);
+  // the legs lie still beside the hand and stay tracked either way
+  for (const auto* e : {&a, &b}) {
+    CHECK((*e)[1] < 7.0);
+    CHECK((*e)[2] < 7.0);
+  }
+  CHECK(without.error_max < 200.0);
 }

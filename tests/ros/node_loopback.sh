@@ -89,9 +89,11 @@ t0=$(date +%s.%N)
   --rosbag "$work/lift.bag" >"$work/sim.log"
 "$abcm" sim --garment pants --scenario lift --seed "$seed" --frames 1 --out "$work/model" \
   >/dev/null
+# the node runs the tracker alone: its reference has no cloth prior (abcm track turns it on
+# with a known grasp)
 for grasp in unknown known; do
   "$abcm" track --garment pants --scenario lift --seed "$seed" --frames "$frames" \
-    --grasp $grasp --out "$work/metrics_$grasp.json" >"$work/track_$grasp.log"
+    --grasp $grasp --cloth-prior off --out "$work/metrics_$grasp.json" >"$work/track_$grasp.log"
 done
 t1=$(date +%s.%N)
 echo "ok   bag of $((frames + 1)) frames ($(du -m "$work/lift.bag" | cut -f1) MB), model and abcm track references"

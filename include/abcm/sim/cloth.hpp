@@ -181,6 +181,18 @@ class Cloth {
   /// The grasped vertices.
   const std::vector<Index>& grasped() const { return grasped_; }
 
+  /// @brief Moves free vertex `i` the fraction `weight` in [0, 1] of the way to `target`,
+  /// its velocity unchanged (an observation's correction between steps; a grasped vertex
+  /// is left to its grasp).
+  /// @throws std::invalid_argument for a bad vertex, weight or a non-finite target.
+  void move_toward(Index i, const Vec3<Scalar>& target, Scalar weight) {
+    if (i < 0 || i >= x_.cols() || !target.allFinite() || !(weight >= Scalar(0)) ||
+        !(weight <= Scalar(1)))
+      throw std::invalid_argument("abcm::sim::Cloth::move_toward: bad vertex, target or weight");
+    if (w_[i] == Scalar(0)) return;
+    x_.col(i) += weight * (target - x_.col(i));
+  }
+
   /// @brief Replaces the rigid colliders (capsules, table frame) that the free particles are
   /// pushed out of in every step: after the prediction and again after the constraint
   /// sweeps, so no free particle ends a step inside one. Contact is frictionless; grasped

@@ -1,0 +1,403 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file cloth_prior.hpp
+/// @brief A physics prior for tracking a held garment: a cloth of the garment's template,
+/// fitted to the model's openings, driven by the known grasp and corrected by the tracker.
+///
+/// Not in the paper. The edges of a rim seen edge-on or hanging behind the cloth do not say
+/// where it is (docs/tracking.md); the cloth does: held at the grasp, under gravity, on the
+/// table. The idea is that of Schulman et al. ("Tracking Deformable Objects with Point
+/// Clouds", ICRA 2013): a simulation of the whole object, grasps included, inside the
+/// tracking loop, pulled toward what is observed. Here it is a loop around a Tracker:
+///
+///     prior.advance(hand_pose, grasped);  // the cloth follows the gripper for one frame
+///     prior.pull(garment);                // predict: the model's rims toward the cloth's
+///     tracker.track(garment, ...);        // observe: edges, ICP, Voronoi, the constraints
+///     prior.correct(garment);             // the cloth's rims toward the tracked model
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../core/geometry/rigid_motion.hpp"
+#include "../core/models/garment.hpp"
+#include "cloth.hpp"
+#include "garment_mesh.hpp"
+#include "garment_template.hpp"
+
+namespace abcm::sim {
+
+/// @brief Parameters of a ClothPrior (every field has a working default).
+template <class Scalar>
+struct ClothPriorSettings {
+  /// Fraction of the way each free point of a held opening (one with a grasped point) moves
+  /// toward the cloth's rim before the vision step, per frame.
+  Scalar held_pull = Scalar(0.5);
+  /// The same for the other openings (they are seen well; the cloth drifts there).
+  Scalar free_pull = Scalar(0.2);
+  /// Fraction of the way each rim vertex of the cloth moves toward the tracked model after
+  /// the vision step, per frame, for a held opening (small: its edges mislead).
+  Scalar held_correction = Scalar(0.2);
+  /// The same for the other openings.
+  Scalar free_correction = Scalar(0.5);
+  Scalar frame_rate = Scalar(30);  ///< frames per second of the tracked sequence
+  int steps_per_frame = 4;         ///< cloth steps per frame
+  /// Grasped cloth vertices: front-panel vertices within this distance of the hand, on the
+  /// table plane, when the grasp begins (m).
+  Scalar grasp_radius = Scalar(0.015);
+  /// The fit of the template to the model's openings is refused above this mean distance (m).
+  Scalar max_fit_error = Scalar(0.02);
+  MeshOptions<Scalar> mesh;     ///< mesh of the fitted template
+  ClothSettings<Scalar> cloth;  ///< cloth parameters (time_step is set from the frame rate)
+};
+
+/// @brief The cloth of a garment template fitted to a flat Garment model and run beside the
+/// tracker (see the file comment for the loop).
+///
+/// The fit: the template's opening loops, resampled to the model's points, are matched to
+/// the model's openings by a least-squares affine map on the table plane (the garment's size
+/// and aspect), then a rigid one (its pose); each opening's start point is searched. The
+/// cloth is built from the template scaled by the affine map's stretch, so it is at rest in
+/// the fitted pose. Model point i of an opening with N points corresponds to the cloth's
+/// rim at the fraction (i - s) / N of its rest arc length, s the opening's start shift.
+template <class Scalar>
+class ClothPrior {
+ public:
+  /// @brief Fits `nominal` to the openings of `model` (lying flat on the table, table frame).
+  /// @throws std::invalid_argument when the opening counts differ, the model is not finite,
+  /// the settings are out of range, or the fit's mean distance exceeds `max_fit_error`.
+  ClothPrior(const GarmentTemplate<Scalar>& nominal, const Garment<Scalar>& model,
+             const ClothPriorSettings<Scalar>& settings = {})
+      : settings_(settings) {
+    check_settings();
+    if (Index(nominal.openings.size()) != model.opening_count())
+      throw std::invalid_argument("abcm::sim::ClothPrior: the template has " +
+                                  std::to_string(nominal.openings.size()) +
+                                  " openings, the model " + std::to_string(model.opening_count()));
+    if (!model.store().positions().allFinite())
+      throw std::invalid_argument("abcm::sim::ClothPrior: the model has non-finite points");
+    shifts_.assign(nominal.openings.size(), 0);
+    const Eigen::Matrix<Scalar, 2, 2> stretch = fit_stretch(nominal, model);
+    GarmentTemplate<Scalar> fitted = nominal;
+    for (Index i = 0; i < fitted.outline.cols(); ++i)
+      fitted.outline.col(i) = stretch * nominal.outline.col(i);
+    fitted.skeleton_center = stretch * nominal.skeleton_center;
+    for (auto& b : fitted.branches)
+      for (Index i = 0; i < b.points.cols(); ++i)
+        b.points.col(i) = stretch * b.points.col(i);
+    mesh_ = make_garment_mesh(fitted, settings_.mesh);
+    compute_fractions();
+    const Rigid2 pose = fit_pose(mesh_, model);
+    fit_error_ = pose.error;
+    if (!(fit_error_ <= settings_.max_fit_error))
+      throw std::invalid_argument(
+          "abcm::sim::ClothPrior: the template fits the model's openings "
+          "only to " +
+          std::to_string(1000.0 * double(fit_error_)) +
+          " mm (is the garment flat, of this category?)");
+    ClothSettings<Scalar> cs = settings_.cloth;
+    cs.time_step = Scalar(1) / (settings_.frame_rate * Scalar(settings_.steps_per_frame));
+    Points3<Scalar> x(3, mesh_.vertex_count());
+    for (Index i = 0; i < mesh_.vertex_count(); ++i) {
+      const Vec2<Scalar> q = pose.apply(mesh_.uv.col(i));
+      x.col(i) << q.x(), q.y(), mesh_.rest(2, i) + cs.contact_margin;
+    }
+    cloth_.emplace_back(mesh_, x, cs);
+  }
+
+  /// @brief Advances the cloth by one frame with the gripper moving (linearly) to `hand`.
+  /// While `grasped`, the cloth's front-panel vertices within `grasp_radius` of the hand (on
+  /// the table plane) at the first grasped frame are held; they follow the hand and its
+  /// rotation since then. `grasped` false releases them.
+  /// @throws std::invalid_argument for a non-finite pose.
+  void advance(const RigidMotion<Scalar>& hand, bool grasped) {
+    if (!hand.translation.allFinite() || !hand.rotation.allFinite())
+      throw std::invalid_argument("abcm::sim::ClothPrior::advance: non-finite hand pose");
+    Cloth<Scalar>& c = cloth_.front();
+    if (!started_) {
+      hand_ = hand.translation;
+      started_ = true;
+    }
+    const int n = settings_.steps_per_frame;
+    for (int s = 1; s <= n; ++s) {
+      const Vec3<Scalar> h = hand_ + (hand.translation - hand_) * (Scalar(s) / Scalar(n));
+      if (grasped && !holding_) {
+        std::vector<Index> held;
+        for (Index i = 0; i < mesh_.vertex_count(); ++i)
+          if (mesh_.is_front[std::size_t(i)] && !mesh_.is_seam[std::size_t(i)] &&
+              (c.positions().col(i) - h).template head<2>().norm() < settings_.grasp_radius)
+            held.push_back(i);
+        if (held.empty()) held.push_back(nearest_front_vertex(h));
+        c.grasp(held, h);
+        grasp_rotation_ = hand.rotation;
+        holding_ = true;
+      }
+      if (!grasped && holding_) {
+        c.release();
+        holding_ = false;
+      }
+      if (holding_) c.set_hand(h, hand.rotation * grasp_rotation_.transpose());
+      c.step();
+    }
+    hand_ = hand.translation;
+  }
+
+  /// @brief Predict: every free point of every opening moves toward the cloth's rim, by
+  /// `held_pull` in an opening with a held point, `free_pull` in the others. Held points keep
+  /// their place (their grasp places them).
+  void pull(Garment<Scalar>& model) const {
+    check_model(model);
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto& bc = model.opening(k).component;
+      const Scalar a = opening_held(model, k) ? settings_.held_pull : settings_.free_pull;
+      if (!(a > Scalar(0))) continue;
+      auto& X = model.store().positions();
+      const Index n = bc.size(), shift = shifts_[std::size_t(k)];
+      for (Index i = 0; i < n; ++i) {
+        if (model.is_held(bc.first + i)) continue;
+        const Vec3<Scalar> target = rim_at(std::size_t(k), Scalar((i - shift + n) % n) / Scalar(n));
+        X.col(bc.first + i) += a * (target - Vec3<Scalar>(X.col(bc.first + i)));
+      }
+    }
+  }
+
+  /// @brief Correct: every rim vertex of the cloth moves toward the model's opening at its
+  /// rest fraction, by `held_correction` in a held opening, `free_correction` in the others
+  /// (positions only: the cloth's velocities are kept).
+  void correct(const Garment<Scalar>& model) {
+    check_model(model);
+    Cloth<Scalar>& c = cloth_.front();
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const Scalar b =
+          opening_held(model, k) ? settings_.held_correction : settings_.free_correction;
+      if (!(b > Scalar(0))) continue;
+      const auto P = model.opening_points(k);
+      const Index n = P.cols();
+      const auto& loop = mesh_.opening_loops[std::size_t(k)];
+      for (std::size_t j = 0; j < loop.size(); ++j) {
+        // the model point at this vertex's fraction (model point i sits at fraction i / n)
+        const Scalar u = fractions_[std::size_t(k)][j] * Scalar(n);
+        const Index i0 = Index(std::floor(u)) % n;
+        const Scalar t = u - std::floor(u);
+        const Vec3<Scalar> m = (Scalar(1) - t) * P.col((i0 + shifts_[std::size_t(k)]) % n) +
+                               t * P.col((i0 + 1 + shifts_[std::size_t(k)]) % n);
+        c.move_toward(loop[j], m, b);
+      }
+    }
+  }
+
+  /// Mean distance of the fitted template's openings to the model's at construction (m).
+  Scalar fit_error() const { return fit_error_; }
+  /// The cloth (table frame).
+  const Cloth<Scalar>& cloth() const { return cloth_.front(); }
+  /// The mesh of the fitted template.
+  const GarmentMesh<Scalar>& mesh() const { return mesh_; }
+  /// The settings.
+  const ClothPriorSettings<Scalar>& settings() const { return settings_; }
+  /// @brief The cloth's rim of opening `k` at the rest fraction `f` of its length (from the
+  /// template's start point t_a; taken modulo 1).
+  Vec3<Scalar> rim_at(std::size_t k, Scalar f) const {
+    const auto& loop = mesh_.opening_loops.at(k);
+    const auto& fr = fractions_[k];
+    const std::size_t n = loop.size();
+    const Scalar g = f - std::floor(f);
+    std::size_t j = 0;
+    while (j + 1 < n && fr[j + 1] <= g)
+      ++j;
+    const Scalar f1 = j + 1 < n ? fr[j + 1] : Scalar(1);
+    const Scalar t = f1 > fr[j] ? (g - fr[j]) / (f1 - fr[j]) : Scalar(0);
+    const auto& X = cloth_.front().positions();
+    return (Scalar(1) - t) * X.col(loop[j]) + t * X.col(loop[(j + 1) % n]);
+  }
+
+ private:
+  struct Rigid2 {  // q = R (p - ca) + cb on the table plane
+    Eigen::Matrix<Scalar, 2, 2> R = Eigen::Matrix<Scalar, 2, 2>::Identity();
+    Vec2<Scalar> ca = Vec2<Scalar>::Zero(), cb = Vec2<Scalar>::Zero();
+    Scalar error = std::numeric_limits<Scalar>::infinity();
+    Vec2<Scalar> apply(const Vec2<Scalar>& p) const { return R * (p - ca) + cb; }
+  };
+
+  void check_settings() const {
+    const auto& s = settings_;
+    const auto unit = [](Scalar v) { return v >= Scalar(0) && v <= Scalar(1); };
+    if (!unit(s.held_pull) || !unit(s.free_pull) || !unit(s.held_correction) ||
+        !unit(s.free_correction))
+      throw std::invalid_argument("abcm::sim::ClothPriorSettings: pulls and corrections in [0, 1]");
+    if (!(s.frame_rate > Scalar(0)) || s.steps_per_frame < 1 || s.steps_per_frame > 100 ||
+        !(s.grasp_radius > Scalar(0)) || !(s.max_fit_error > Scalar(0)))
+      throw std::invalid_argument(
+          "abcm::sim::ClothPriorSettings: need frame_rate > 0, 1 <= steps_per_frame <= 100, "
+          "grasp_radius > 0, max_fit_error > 0");
+  }
+
+  void check_model(const Garment<Scalar>& model) const {
+    if (model.opening_count() != Index(mesh_.opening_loops.size()))
+      throw std::invalid_argument("abcm::sim::ClothPrior: not the model it was fitted to");
+  }
+
+  static bool opening_held(const Garment<Scalar>& model, Index k) {
+    const auto& bc = model.opening(k).component;
+    for (Index i = 0; i < bc.size(); ++i)
+      if (model.is_held(bc.first + i)) return true;
+    return false;
+  }
+
+  Index nearest_front_vertex(const Vec3<Scalar>& h) const {
+    Index best = 0;
+    Scalar bd = std::numeric_limits<Scalar>::infinity();
+    const auto& X = cloth_.front().positions();
+    for (Index i = 0; i < mesh_.vertex_count(); ++i) {
+      if (!mesh_.is_front[std::size_t(i)] || mesh_.is_seam[std::size_t(i)]) continue;
+      const Scalar d = (X.col(i) - h).template head<2>().squaredNorm();
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  // Rest arc-length fraction of every rim vertex of every opening of mesh_.
+  void compute_fractions() {
+    fractions_.assign(mesh_.opening_loops.size(), {});
+    for (std::size_t k = 0; k < mesh_.opening_loops.size(); ++k) {
+      const auto& loop = mesh_.opening_loops[k];
+      std::vector<Scalar> c(loop.size() + 1, Scalar(0));
+      for (std::size_t i = 0; i < loop.size(); ++i)
+        c[i + 1] = c[i] + (mesh_.rest.col(loop[(i + 1) % loop.size()]) - mesh_.rest.col(loop[i]))
+                              .template head<2>()
+                              .norm();
+      for (std::size_t i = 0; i < loop.size(); ++i)
+        fractions_[k].push_back(c[loop.size()] > Scalar(0) ? c[i] / c[loop.size()] : Scalar(0));
+    }
+  }
+
+  // The template loop of opening k (uv of `mesh`) resampled to n points from fraction 0.
+  static Points2<Scalar> template_loop(const GarmentMesh<Scalar>& mesh, std::size_t k, Index n) {
+    const auto& loop = mesh.opening_loops[k];
+    Points3<Scalar> p(3, Index(loop.size()));
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      p.col(Index(i)) << mesh.uv(0, loop[i]), mesh.uv(1, loop[i]), Scalar(0);
+    return resample_closed(p, n).template topRows<2>();
+  }
+
+  // Correspondences (template uv, model xy) under the current shifts_.
+  void correspondences(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model,
+                       std::vector<Vec2<Scalar>>& a, std::vector<Vec2<Scalar>>& b) const {
+    a.clear();
+    b.clear();
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto P = model.opening_points(k);
+      const Points2<Scalar> T = template_loop(mesh, std::size_t(k), P.cols());
+      for (Index i = 0; i < P.cols(); ++i) {
+        a.push_back(T.col(i));
+        b.push_back(P.col((i + shifts_[std::size_t(k)]) % P.cols()).template head<2>());
+      }
+    }
+  }
+
+  // Least-squares affine map b = M a + t; its stretch S of M = R S (polar decomposition).
+  // The start point of each opening (shifts_) is searched under the map, three rounds.
+  Eigen::Matrix<Scalar, 2, 2> fit_stretch(const GarmentTemplate<Scalar>& nominal,
+                                          const Garment<Scalar>& model) {
+    const GarmentMesh<Scalar> mesh = make_garment_mesh(nominal, settings_.mesh);
+    Eigen::Matrix<Scalar, 2, 2> M = Eigen::Matrix<Scalar, 2, 2>::Identity();
+    Vec2<Scalar> t = Vec2<Scalar>::Zero();
+    std::vector<Vec2<Scalar>> a, b;
+    for (int round = 0; round < 3; ++round) {
+      if (round > 0) search_shifts(mesh, model, [&](const Vec2<Scalar>& p) { return M * p + t; });
+      correspondences(mesh, model, a, b);
+      Eigen::Matrix<Scalar, Eigen::Dynamic, 3> X(Index(a.size()), 3);
+      Eigen::Matrix<Scalar, Eigen::Dynamic, 2> Y(Index(a.size()), 2);
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        X.row(Index(i)) << a[i].x(), a[i].y(), Scalar(1);
+        Y.row(Index(i)) = b[i].transpose();
+      }
+      const Eigen::Matrix<Scalar, 3, 2> sol = X.colPivHouseholderQr().solve(Y);
+      M = sol.template topRows<2>().transpose();
+      t = sol.row(2).transpose();
+      if (round == 0 && M.determinant() < Scalar(0)) {  // a mirrored start: try the first
+        M = Eigen::Matrix<Scalar, 2, 2>::Identity();    // search from the rigid centroid fit
+        Vec2<Scalar> ca = Vec2<Scalar>::Zero(), cb = Vec2<Scalar>::Zero();
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          ca += a[i];
+          cb += b[i];
+        }
+        t = (cb - ca) / Scalar(a.size());
+      }
+    }
+    if (!M.allFinite() || !(M.determinant() > Scalar(0)))
+      throw std::invalid_argument(
+          "abcm::sim::ClothPrior: the template does not fit the model "
+          "(mirrored or degenerate openings)");
+    Eigen::JacobiSVD<Eigen::Matrix<Scalar, 2, 2>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix<Scalar, 2, 2> V = svd.matrixV();
+    return V * svd.singularValues().asDiagonal() * V.transpose();
+  }
+
+  // For every opening the start shift putting the model's points nearest the mapped
+  // template loop.
+  template <class Map>
+  void search_shifts(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model, Map&& map) {
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto P = model.opening_points(k);
+      const Index n = P.cols();
+      const Points2<Scalar> T = template_loop(mesh, std::size_t(k), n);
+      Scalar best = std::numeric_limits<Scalar>::infinity();
+      for (Index s = 0; s < n; ++s) {
+        Scalar sum = Scalar(0);
+        for (Index i = 0; i < n; ++i)
+          sum +=
+              (map(Vec2<Scalar>(T.col(i))) - P.col((i + s) % n).template head<2>()).squaredNorm();
+        if (sum < best) {
+          best = sum;
+          shifts_[std::size_t(k)] = int(s);
+        }
+      }
+    }
+  }
+
+  // The rigid pose of `mesh` (uv) on the model's openings (Kabsch on the plane), its mean
+  // distance.
+  Rigid2 fit_pose(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model) {
+    std::vector<Vec2<Scalar>> a, b;
+    correspondences(mesh, model, a, b);
+    Rigid2 r;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      r.ca += a[i] / Scalar(a.size());
+      r.cb += b[i] / Scalar(b.size());
+    }
+    Eigen::Matrix<Scalar, 2, 2> H = Eigen::Matrix<Scalar, 2, 2>::Zero();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      H += (a[i] - r.ca) * (b[i] - r.cb).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix<Scalar, 2, 2>> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix<Scalar, 2, 2> V = svd.matrixV();
+    r.R = V * svd.matrixU().transpose();
+    if (r.R.determinant() < Scalar(0)) {
+      V.col(1) *= Scalar(-1);
+      r.R = V * svd.matrixU().transpose();
+    }
+    Scalar sum = Scalar(0);
+    for (std::size_t i = 0; i < a.size(); ++i)
+      sum += (r.apply(a[i]) - b[i]).norm();
+    r.error = a.empty() ? std::numeric_limits<Scalar>::infinity() : sum / Scalar(a.size());
+    return r;
+  }
+
+  ClothPriorSettings<Scalar> settings_;
+  GarmentMesh<Scalar> mesh_;
+  std::vector<Cloth<Scalar>> cloth_;  // one; a vector: Cloth has no default constructor
+  std::vector<std::vector<Scalar>> fractions_;
+  std::vector<int> shifts_;  // model point (i + shift) % n <-> template point i
+  Vec3<Scalar> hand_ = Vec3<Scalar>::Zero();
+  Eigen::Matrix<Scalar, 3, 3> grasp_rotation_ = Eigen::Matrix<Scalar, 3, 3>::Identity();
+  Scalar fit_error_ = std::numeric_limits<Scalar>::infinity();
+  bool started_ = false, holding_ = false;
+};
+
+}  // namespace abcm::sim
