@@ -202,4 +202,50 @@ BENCHMARK(BM_TrackerSecondCamera)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// One frame of the cloth prior beside the tracker (sim::ClothPrior: advance by 4 cloth
+// steps with the hand, pull, correct) on child pants lifted 10 cm at the waist (seed 1).
+void BM_ClothPriorFrame(benchmark::State& state) {
+  abcm::sim::Scenario<double> sc("pants", "lift", 1, abcm::sim::ScenarioOptions<double>{});
+  const auto f0 = sc.render();
+  abcm::Garment<double> g =
+      abcm::cli::garment_from_truth(f0.truth, abcm::cli::garment_parameters("constrained"), 32);
+  abcm::sim::ClothPrior<double> prior(abcm::sim::load_shipped_template<double>("pants"), g);
+  const abcm::Vec3<double> start = g.opening_points(0).col(8);
+  abcm::RigidMotion<double> hand{Eigen::Matrix3d::Identity(), start};
+  prior.advance(hand, false);
+  for (int f = 1; f <= 20; ++f) {
+    hand.translation.z() = start.z() + 0.005 * f;
+    prior.advance(hand, true);
+  }
+  int f = 0;
+  for (auto _ : state) {  // the hand bobs by 5 mm: the cloth keeps moving
+    hand.translation.z() = start.z() + 0.1 + ((f++ & 1) ? 0.005 : 0.0);
+    prior.advance(hand, true);
+    prior.pull(g);
+    prior.correct(g);
+    benchmark::DoNotOptimize(g.store().positions().data());
+  }
+  state.counters["cloth_vertices"] = double(prior.mesh().vertex_count());
+}
+BENCHMARK(BM_ClothPriorFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The hand's grasp point from its mask (perception::HandEstimator), 640 x 480, the hand of
+// frame 20 of `lift` (seed 1).
+void BM_HandEstimate(benchmark::State& state) {
+  auto& p = pants();
+  const auto cloud = p.cloud();
+  const auto& cam = p.scenario.camera();
+  ap::HandEstimator<double> est;
+  int found = 0, points = 0;
+  for (auto _ : state) {
+    const auto h = est.estimate(cloud, p.mask.data(), cam.rotation, cam.translation);
+    found = h.found;
+    points = h.points;
+    benchmark::DoNotOptimize(h.grasp.data());
+  }
+  state.counters["found"] = found;
+  state.counters["hand_points"] = points;
+}
+BENCHMARK(BM_HandEstimate)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace

@@ -10,8 +10,10 @@ point clouds and plot the boundary error of each opening against the truth.
     python3 docs/python_lift.py lift.png                 # 120 frames, seed 1
     python3 docs/python_lift.py lift.png --frames 30 --check-cli build/release/examples/abcm
 
-With --check-cli the same run is made by `abcm track --garment pants --scenario lift` and the
-per-frame errors of both are compared (they must agree: both run the same library code).
+With --check-cli the same run is made by `abcm track --garment pants --scenario lift
+--cloth-prior off` (the tracker alone, as here: the cloth prior and the seen hand are not
+bound to Python yet) and the per-frame errors of both are compared (they must agree: both
+run the same library code).
 """
 # %% Imports. matplotlib without a display: the Agg backend writes files.
 import argparse
@@ -95,7 +97,8 @@ if args.check_cli:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "metrics.json")
         subprocess.run([args.check_cli, "track", "--garment", "pants", "--scenario", "lift",
-                        "--seed", str(args.seed), "--frames", str(args.frames), "--out", out],
+                        "--seed", str(args.seed), "--frames", str(args.frames),
+                        "--cloth-prior", "off", "--out", out],
                        check=True, stdout=subprocess.DEVNULL)
         with open(out) as fh:
             cli = json.load(fh)

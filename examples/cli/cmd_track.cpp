@@ -132,6 +132,8 @@ int run_track(TrackState& state, const abcm::cli::Options& parser) {
                          "--clouds and --model go together");
       ro.config = opt.config;
       ro.points = opt.points;
+      ro.cloth_prior = opt.cloth_prior;
+      ro.seen_grasp = opt.seen_grasp;
       return track_clouds(ro, out);
     }
     abcm::cli::require(parser.given("--garment") && parser.given("--scenario"),
@@ -143,8 +145,6 @@ int run_track(TrackState& state, const abcm::cli::Options& parser) {
     abcm::cli::require_one_of("--grasp", opt.grasp, {"known", "unknown"});
     abcm::cli::require(opt.grasp_settings.carry_length >= 0, "--grasp-carry >= 0");
     abcm::cli::require_one_of("--cloth-prior", opt.cloth_prior, {"auto", "on", "off"});
-    abcm::cli::require(opt.cloth_prior != "on" || opt.grasp == "known",
-                       "--cloth-prior on needs --grasp known (the gripper's pose)");
     abcm::cli::check_world_options(opt);
     std::vector<abcm::cli::FrameMetrics> metrics;
     std::vector<std::string> names;
@@ -193,9 +193,11 @@ abcm::cli::RunFn setup_track(CLI::App& app) {
           "with a known grasp, the cloth near the fingers moves with them, weighted "
           "exp(-d^2 / 2 L^2) (m; 0: off)");
   p.value("--cloth-prior", opt.cloth_prior,
-          "auto (on with --grasp known), on, off: a cloth of the garment's template, fitted to "
-          "the model, held at the known grasp, predicts the rims each frame and is pulled "
-          "toward the tracked model");
+          "auto (on when the template fits the model), on, off: a cloth of the garment's "
+          "template, fitted to the model, held where the hand holds, predicts the rims each "
+          "frame and is pulled toward the tracked model");
+  p.flag("--no-seen-grasp", opt.seen_grasp, false,
+         "with the grasp unknown: do not look for the hand in the mask (no grasp at all)");
   p.value("--out", state->out, "metrics.json (simulated) or result.json (recording)");
   p.value("--clouds", ro.clouds, "a recording: folder of organized PCD clouds (below)");
   p.value("--model", ro.model, "a recording: the model to start from (below)");

@@ -164,7 +164,11 @@ struct RecordingOptions {
   std::string config = "constrained";  ///< model configuration (garment_parameters())
   int points = 32;                     ///< points per opening
   bool use_masks = true;               ///< give the tracker the recording's hand masks
-  RobustPlaneSettings<double> plane;   ///< the table plane estimate without camera.json
+  /// The cloth prior (TrackOptions::cloth_prior; the template of the model's category, the
+  /// child or adult size that fits better), held at the hand seen in the masks.
+  std::string cloth_prior = "auto";
+  bool seen_grasp = true;             ///< look for the hand in the masks (TrackOptions::seen_grasp)
+  RobustPlaneSettings<double> plane;  ///< the table plane estimate without camera.json
   /// Optional change of the tracker settings before the run.
   std::function<void(perception::TrackerSettings<double>&)> tune;
 };
@@ -243,6 +247,7 @@ inline RecordingResult run_recording(const RecordingOptions& opt,
   if (opt.tune) opt.tune(settings);
   res.table = settings.edges.table;
   perception::Tracker<double> tracker(settings);
+  PriorLoop prior(fit_cloth_prior(opt.cloth_prior, garment, {"child", "adult"}), opt.seen_grasp);
 
   // the ground truth, its openings matched by name
   std::optional<sim::RecordingTruth<double>> truth;
@@ -284,7 +289,9 @@ inline RecordingResult run_recording(const RecordingOptions& opt,
         mask[i] = m.data[i] != 0 ? 1 : 0;
       foreign = mask.data();
     }
+    prior.predict_seen(garment, view, foreign, cam.rotation, cam.translation);
     const auto& d = tracker.track(garment, view, foreign);
+    prior.correct(garment);
     Json ops = Json::array();
     for (std::size_t k = 0; k < d.openings.size(); ++k) {
       const auto& o = d.openings[k];

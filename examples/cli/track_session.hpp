@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "hand_grasp.hpp"
 
 namespace abcm::cli {
 
@@ -75,10 +76,14 @@ struct TrackOptions {
   /// it (GraspSettings::facing, the table frame's z).
   GraspSettings<double> grasp_settings = grasp_from_above();
   /// The physics prior (sim::ClothPrior: a cloth of the garment's template, fitted to the
-  /// model at frame 0, held at the known grasp, pulled toward the tracked model): "auto" (on
-  /// with `grasp` "known": it needs the gripper's pose), "on" (the same; an error without a
-  /// known grasp) or "off". `--cloth-prior`.
+  /// model at frame 0, held where the hand holds, pulled toward the tracked model): "auto"
+  /// (on when the template fits the model), "on" (the same; an error when it does not fit)
+  /// or "off". `--cloth-prior`.
   std::string cloth_prior = "auto";
+  /// With `grasp` "unknown" and the prior on: the hand is seen in camera 0's foreign-object
+  /// mask (perception::HandEstimator) and holds the cloth prior and the model where it
+  /// touches the cloth (SeenGrasp). `--seen-grasp on|off`.
+  bool seen_grasp = true;
   sim::ClothPriorSettings<double> cloth_prior_settings;  ///< its parameters
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
   /// injected occluder), so that only they occlude (see perception::Tracker::track()).
@@ -365,26 +370,14 @@ inline void inject_occluder(io::PointCloud<double>& cloud, std::vector<std::uint
 /// hold, moved with the hand every frame, and released when the hand lets go.
 inline void follow_known_grasp(Garment<double>& garment, const sim::FrameTruth<double>& truth,
                                const GraspSettings<double>& settings = {}) {
-  const RigidMotion<double> pose{truth.hand_rotation, truth.hand};
-  if (truth.grasped && !garment.holds(0)) garment.grasp_near(0, truth.hand, pose, settings);
-  if (!truth.grasped && garment.holds(0)) garment.release(0);
-  if (garment.holds(0)) garment.set_grasp_pose(0, pose);
+  follow_grasp(garment, {truth.hand_rotation, truth.hand}, truth.grasped, settings);
 }
 
 /// @brief The physics prior of a run (TrackOptions::cloth_prior), fitted to the model at
-/// frame 0; none when off.
-/// @throws std::invalid_argument for "on" without a known grasp or an unknown value, and
-/// when the template does not fit the model (sim::ClothPrior).
+/// frame 0 from the template of the run's size (fit_cloth_prior()).
 inline std::optional<sim::ClothPrior<double>> make_cloth_prior(const TrackOptions& opt,
                                                                const Garment<double>& garment) {
-  if (opt.cloth_prior != "auto" && opt.cloth_prior != "on" && opt.cloth_prior != "off")
-    throw std::invalid_argument("unknown --cloth-prior '" + opt.cloth_prior + "' (auto, on, off)");
-  const bool known = opt.grasp == "known";
-  if (opt.cloth_prior == "on" && !known)
-    throw std::invalid_argument("--cloth-prior on needs --grasp known (the gripper's pose)");
-  if (opt.cloth_prior == "off" || !known) return std::nullopt;
-  const auto nominal = sim::load_shipped_template<double>(opt.category, opt.size);
-  return sim::ClothPrior<double>(nominal, garment, opt.cloth_prior_settings);
+  return fit_cloth_prior(opt.cloth_prior, garment, {opt.size}, opt.cloth_prior_settings);
 }
 
 /// @brief The metrics of one opening in one frame: boundary error (perception::boundary_error,
@@ -503,14 +496,11 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     if (frame.truth.openings[k].entry) entry = int(k);
   std::vector<std::uint8_t> mask;
   const bool grasp_known = opt.grasp == "known";
-  std::optional<sim::ClothPrior<double>> prior = make_cloth_prior(opt, garment);
+  PriorLoop prior(make_cloth_prior(opt, garment), opt.seen_grasp, opt.grasp_settings);
+  using Cloud = perception::OrganizedCloud<double>;
   for (int f = 1; f <= opt.frames; ++f) {
     frame = scenario.step();
     if (grasp_known) follow_known_grasp(garment, frame.truth, opt.grasp_settings);
-    if (prior) {  // predict: the cloth follows the gripper, the model's rims follow the cloth
-      prior->advance({frame.truth.hand_rotation, frame.truth.hand}, frame.truth.grasped);
-      prior->pull(garment);
-    }
     const bool occl = occluded_frame(f, opt.occlusion);
     // the occluder covers the entry opening (the one the robot's arm would cross)
     std::size_t target = 0;
@@ -519,10 +509,19 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
     // what the robot knows of other objects: its own arm (the simulator's hand labels) and
     // the injected occluder
     hand_mask(frame, mask);
+    // predict: the cloth prior follows the hand, the model's rims follow the cloth
+    if (grasp_known) {
+      prior.predict_known(garment, {frame.truth.hand_rotation, frame.truth.hand},
+                          frame.truth.grasped);
+    } else {  // the hand seen in camera 0's mask (before the injected occluder)
+      const auto& cam = scenario.camera();
+      prior.predict_seen(garment,
+                         Cloud::from_packed(frame.cloud.xyz, frame.cloud.width, frame.cloud.height),
+                         opt.use_mask ? mask.data() : nullptr, cam.rotation, cam.translation);
+    }
     if (occl)  // in front of camera 0 only
       inject_occluder(frame.cloud, mask, frame.truth.openings[target].loop_image,
                       frame.truth.openings[target].loop_camera, scenario.camera());
-    using Cloud = perception::OrganizedCloud<double>;
     std::vector<Cloud> clouds{
         Cloud::from_packed(frame.cloud.xyz, frame.cloud.width, frame.cloud.height)};
     for (std::size_t v = 0; v < more_frames.size(); ++v) {
@@ -538,7 +537,7 @@ inline TrackSummary run_tracking(const TrackOptions& opt, std::vector<FrameMetri
                                                  : more_masks[v - 1].data()});
     const auto& cloud = clouds[0];
     const auto& d = tracker.track(garment, views.data(), views.size());
-    if (prior) prior->correct(garment);  // the cloth's rims toward what the tracker saw
+    prior.correct(garment);  // the cloth's rims toward what the tracker saw
     observer.detect(cloud, settings.intrinsics);
     observed.resize(3, Index(observer.edge_count()));
     for (std::size_t e = 0; e < observer.edge_count(); ++e)

@@ -7,6 +7,7 @@
 #include "abcm.hpp"
 #include "perception/cloud_traits.hpp"
 #include "perception/edges.hpp"
+#include "perception/hand_estimate.hpp"
 #include "perception/metrics.hpp"
 #include "perception/organized_cloud.hpp"
 #include "perception/registration.hpp"

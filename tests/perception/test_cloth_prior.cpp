@@ -43,9 +43,16 @@ double prior_gap(const abcm::sim::ClothPrior<double>& prior, const abcm::Garment
   return sum / n;
 }
 
+// Holds the cloth of `prior` where the waist's point 8 of `g` is, for one frame, still.
+void hold_still(abcm::sim::ClothPrior<double>& prior, const abcm::Garment<double>& g) {
+  const abcm::RigidMotion<double> hand{Eigen::Matrix3d::Identity(), g.opening_points(0).col(8)};
+  prior.advance(hand, false);
+  prior.advance(hand, true);
+}
+
 }  // namespace
 
-TEST_CASE("cloth prior: the template fits a varied flat garment, any start point",
+TEST_CASE("cloth prior: the template fits a varied flat garment, any start and direction",
           "[perception][cloth_prior]") {
   for (std::uint64_t seed : {3u, 8u}) {
     abcm::Garment<double> g = flat_model(seed);
@@ -59,11 +66,16 @@ TEST_CASE("cloth prior: the template fits a varied flat garment, any start point
     abcm::Garment<double> pulled = g;
     abcm::sim::ClothPriorSettings<double> s;
     s.held_pull = s.free_pull = 1.0;
-    const abcm::sim::ClothPrior<double> full(pants(), g, s);
+    abcm::sim::ClothPrior<double> full(pants(), g, s);
+    full.pull(pulled);  // not held: the model is left alone
+    CHECK((pulled.store().positions() - g.store().positions()).cwiseAbs().maxCoeff() == 0.0);
+    hold_still(full, g);
+    REQUIRE(full.holding());
     full.pull(pulled);
     const double moved =
         (pulled.store().positions() - g.store().positions()).colwise().norm().maxCoeff();
     CHECK(moved < 0.02);
+    CHECK(moved > 0.0);
   }
   // the openings' points numbered from another start: the start is searched
   abcm::Garment<double> g = flat_model(3);
@@ -71,7 +83,9 @@ TEST_CASE("cloth prior: the template fits a varied flat garment, any start point
   for (std::size_t k = 0; k < geo.openings.size(); ++k) {
     const abcm::Points3<double> P = geo.openings[k].loop;
     for (abcm::Index i = 0; i < P.cols(); ++i)
-      geo.openings[k].loop.col(i) = P.col((i + 7 + 3 * abcm::Index(k)) % P.cols());
+      geo.openings[k].loop.col(i) =
+          k == 1 ? P.col((P.cols() + 5 - i) % P.cols())  // the other way round
+                 : P.col((i + 7 + 3 * abcm::Index(k)) % P.cols());
   }
   const abcm::Garment<double> shifted(geo, abcm::cli::garment_parameters("constrained"));
   const abcm::sim::ClothPrior<double> prior(pants(), shifted);
@@ -79,7 +93,9 @@ TEST_CASE("cloth prior: the template fits a varied flat garment, any start point
   abcm::Garment<double> pulled = shifted;
   abcm::sim::ClothPriorSettings<double> s;
   s.held_pull = s.free_pull = 1.0;
-  abcm::sim::ClothPrior<double>(pants(), shifted, s).pull(pulled);
+  abcm::sim::ClothPrior<double> full(pants(), shifted, s);
+  hold_still(full, shifted);
+  full.pull(pulled);
   CHECK((pulled.store().positions() - shifted.store().positions()).colwise().norm().maxCoeff() <
         0.02);
 }
@@ -105,7 +121,9 @@ TEST_CASE("cloth prior: held at the grasp the cloth rises; pull and correct move
   abcm::sim::ClothPriorSettings<double> none;
   none.held_pull = none.free_pull = 0.0;
   abcm::Garment<double> same = g;
-  abcm::sim::ClothPrior<double>(pants(), g, none).pull(same);
+  abcm::sim::ClothPrior<double> still(pants(), g, none);
+  hold_still(still, g);
+  still.pull(same);
   CHECK((same.store().positions() - g.store().positions()).cwiseAbs().maxCoeff() == 0.0);
   abcm::Garment<double> pulled = g;
   prior.pull(pulled);  // free_pull 0.2 on every opening (none is held in this model)

@@ -144,3 +144,20 @@ TEST_CASE(
   }
   CHECK(without.error_max < 200.0);
 }
+
+TEST_CASE("simulated tracking: lift with the grasp unknown, the hand seen in the mask",
+          "[perception][simulated]") {
+  abcm::cli::TrackSummary seen, blind;
+  run("lift", 120, 1, seen, 0.0, true, "unknown");          // the hand estimated from its mask
+  run("lift", 120, 1, blind, 0.0, true, "unknown", "off");  // no prior: no seen grasp either
+  const auto& a = seen.opening_error_mean;
+  const auto& b = blind.opening_error_mean;
+  INFO("seen: waist " << a[0] << " mm, mean " << seen.error_mean << " mm; blind: waist " << b[0]
+                      << " mm, mean " << blind.error_mean << " mm");
+  // seed 1: 11.8 mm seen, 78.6 mm (lost) blind
+  CHECK(a[0] < 16.0);
+  CHECK(seen.lost_openings == 0);
+  CHECK(a[0] < 0.4 * b[0]);
+  CHECK(a[1] < 7.0);
+  CHECK(a[2] < 7.0);
+}

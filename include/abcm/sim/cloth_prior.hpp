@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -58,12 +59,14 @@ struct ClothPriorSettings {
 /// @brief The cloth of a garment template fitted to a flat Garment model and run beside the
 /// tracker (see the file comment for the loop).
 ///
-/// The fit: the template's opening loops, resampled to the model's points, are matched to
-/// the model's openings by a least-squares affine map on the table plane (the garment's size
-/// and aspect), then a rigid one (its pose); each opening's start point is searched. The
-/// cloth is built from the template scaled by the affine map's stretch, so it is at rest in
-/// the fitted pose. Model point i of an opening with N points corresponds to the cloth's
-/// rim at the fraction (i - s) / N of its rest arc length, s the opening's start shift.
+/// The fit: the template's opening loops, resampled to the model's points (and its skeleton
+/// centre when the openings lie on one line, as a flat cap's rim does) are matched to the
+/// model's openings (and skeleton centre) by a least-squares affine map on
+/// the table plane (the garment's size and aspect), then a rigid one (its pose); each opening's
+/// start point and direction are searched. The cloth is built from the template scaled by the
+/// affine map's stretch, so it is at rest in the fitted pose. Model point i of an opening with N
+/// points corresponds to the cloth's rim at the fraction (i - s) / N of its rest arc length, s the
+/// opening's start shift.
 template <class Scalar>
 class ClothPrior {
  public:
@@ -81,6 +84,9 @@ class ClothPrior {
     if (!model.store().positions().allFinite())
       throw std::invalid_argument("abcm::sim::ClothPrior: the model has non-finite points");
     shifts_.assign(nominal.openings.size(), 0);
+    model_centre_ = model.geometry().center.template head<2>();
+    template_centre_ = nominal.skeleton_center;
+    use_centre_ = openings_on_a_line(model);
     const Eigen::Matrix<Scalar, 2, 2> stretch = fit_stretch(nominal, model);
     GarmentTemplate<Scalar> fitted = nominal;
     for (Index i = 0; i < fitted.outline.cols(); ++i)
@@ -90,6 +96,7 @@ class ClothPrior {
       for (Index i = 0; i < b.points.cols(); ++i)
         b.points.col(i) = stretch * b.points.col(i);
     mesh_ = make_garment_mesh(fitted, settings_.mesh);
+    template_centre_ = fitted.skeleton_center;
     compute_fractions();
     const Rigid2 pose = fit_pose(mesh_, model);
     fit_error_ = pose.error;
@@ -146,20 +153,25 @@ class ClothPrior {
     hand_ = hand.translation;
   }
 
-  /// @brief Predict: every free point of every opening moves toward the cloth's rim, by
-  /// `held_pull` in an opening with a held point, `free_pull` in the others. Held points keep
-  /// their place (their grasp places them).
+  /// @brief Predict: while the cloth is held (advance() with `grasped`), every free point of
+  /// every opening moves toward the cloth's rim, by `held_pull` in an opening with a held
+  /// point, `free_pull` in the others. Held points keep their place (their grasp places
+  /// them). While nothing holds the cloth, the model is left alone: a garment moved by
+  /// something the tracker is not told of (a hand not seen) is not held back by a cloth
+  /// lying still.
   void pull(Garment<Scalar>& model) const {
     check_model(model);
+    if (!holding_) return;  // nothing holds the cloth: it knows no more than the tracker
     for (Index k = 0; k < model.opening_count(); ++k) {
       const auto& bc = model.opening(k).component;
       const Scalar a = opening_held(model, k) ? settings_.held_pull : settings_.free_pull;
       if (!(a > Scalar(0))) continue;
       auto& X = model.store().positions();
-      const Index n = bc.size(), shift = shifts_[std::size_t(k)];
+      const Index n = bc.size();
       for (Index i = 0; i < n; ++i) {
         if (model.is_held(bc.first + i)) continue;
-        const Vec3<Scalar> target = rim_at(std::size_t(k), Scalar((i - shift + n) % n) / Scalar(n));
+        const Vec3<Scalar> target =
+            rim_at(std::size_t(k), Scalar(template_index(std::size_t(k), i, n)) / Scalar(n));
         X.col(bc.first + i) += a * (target - Vec3<Scalar>(X.col(bc.first + i)));
       }
     }
@@ -183,12 +195,19 @@ class ClothPrior {
         const Scalar u = fractions_[std::size_t(k)][j] * Scalar(n);
         const Index i0 = Index(std::floor(u)) % n;
         const Scalar t = u - std::floor(u);
-        const Vec3<Scalar> m = (Scalar(1) - t) * P.col((i0 + shifts_[std::size_t(k)]) % n) +
-                               t * P.col((i0 + 1 + shifts_[std::size_t(k)]) % n);
+        const Vec3<Scalar> m = (Scalar(1) - t) * P.col(model_index(std::size_t(k), i0, n)) +
+                               t * P.col(model_index(std::size_t(k), i0 + 1, n));
         c.move_toward(loop[j], m, b);
       }
     }
   }
+
+  /// Distance from `p` to the nearest vertex of the cloth (m).
+  Scalar distance_to_cloth(const Vec3<Scalar>& p) const {
+    return (cloth_.front().positions().colwise() - p).colwise().norm().minCoeff();
+  }
+  /// True while the cloth is held (advance() with `grasped`).
+  bool holding() const { return holding_; }
 
   /// Mean distance of the fitted template's openings to the model's at construction (m).
   Scalar fit_error() const { return fit_error_; }
@@ -286,6 +305,40 @@ class ClothPrior {
     return resample_closed(p, n).template topRows<2>();
   }
 
+  // True when the model's opening points spread along one line on the table (the smaller
+  // principal spread under 10 % of the larger): the openings alone do not fix the map.
+  static bool openings_on_a_line(const Garment<Scalar>& model) {
+    Vec2<Scalar> mean = Vec2<Scalar>::Zero();
+    Index n = 0;
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto P = model.opening_points(k);
+      mean += P.template topRows<2>().rowwise().sum();
+      n += P.cols();
+    }
+    mean /= Scalar(n);
+    Eigen::Matrix<Scalar, 2, 2> C = Eigen::Matrix<Scalar, 2, 2>::Zero();
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto P = model.opening_points(k);
+      for (Index i = 0; i < P.cols(); ++i) {
+        const Vec2<Scalar> d = P.col(i).template head<2>() - mean;
+        C += d * d.transpose();
+      }
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 2, 2>> es(C);
+    return !(es.eigenvalues()[0] > Scalar(0.01) * es.eigenvalues()[1]);
+  }
+
+  // The model point of template point i of opening k (n points), and back: shift s < n,
+  // model point (i + s) % n; s >= n, the model's points run the other way: (s - n - i) % n.
+  Index model_index(std::size_t k, Index i, Index n) const {
+    const Index s = shifts_[k];
+    return s < n ? (i + s) % n : (((s - n - i) % n) + n) % n;
+  }
+  Index template_index(std::size_t k, Index m, Index n) const {
+    const Index s = shifts_[k];
+    return s < n ? (((m - s) % n) + n) % n : (((s - n - m) % n) + n) % n;
+  }
+
   // Correspondences (template uv, model xy) under the current shifts_.
   void correspondences(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model,
                        std::vector<Vec2<Scalar>>& a, std::vector<Vec2<Scalar>>& b) const {
@@ -296,41 +349,83 @@ class ClothPrior {
       const Points2<Scalar> T = template_loop(mesh, std::size_t(k), P.cols());
       for (Index i = 0; i < P.cols(); ++i) {
         a.push_back(T.col(i));
-        b.push_back(P.col((i + shifts_[std::size_t(k)]) % P.cols()).template head<2>());
+        b.push_back(P.col(model_index(std::size_t(k), i, P.cols())).template head<2>());
       }
     }
+    // the skeleton's centre, weighted as kCentreWeight points, when the openings lie on one
+    // line (a flat cap's rim): it tells the side on which the garment lies
+    if (use_centre_)
+      for (int w = 0; w < kCentreWeight; ++w) {
+        a.push_back(template_centre_);
+        b.push_back(model_centre_);
+      }
+  }
+  static constexpr int kCentreWeight = 8;
+
+  // Least-squares affine map b = M a + t over the correspondences under shifts_; returns
+  // the sum of squared residuals.
+  Scalar fit_affine(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model,
+                    Eigen::Matrix<Scalar, 2, 2>& M, Vec2<Scalar>& t) const {
+    std::vector<Vec2<Scalar>> a, b;
+    correspondences(mesh, model, a, b);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 3> X(Index(a.size()), 3);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 2> Y(Index(a.size()), 2);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      X.row(Index(i)) << a[i].x(), a[i].y(), Scalar(1);
+      Y.row(Index(i)) = b[i].transpose();
+    }
+    const Eigen::Matrix<Scalar, 3, 2> sol = X.colPivHouseholderQr().solve(Y);
+    M = sol.template topRows<2>().transpose();
+    t = sol.row(2).transpose();
+    return (X * sol - Y).squaredNorm() + layer_mismatch(mesh, model);
   }
 
-  // Least-squares affine map b = M a + t; its stretch S of M = R S (polar decomposition).
-  // The start point of each opening (shifts_) is searched under the map, three rounds.
+  // Sum of squared differences of the template's panel heights (front above back) and the
+  // model's point heights along the openings under shifts_, each opening about its mean: the
+  // two layers of a flat opening coincide on the table, and only their heights tell a start
+  // on the front layer from one on the back.
+  Scalar layer_mismatch(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model) const {
+    Scalar sum = Scalar(0);
+    for (Index k = 0; k < model.opening_count(); ++k) {
+      const auto P = model.opening_points(k);
+      const Index n = P.cols();
+      const auto& loop = mesh.opening_loops[std::size_t(k)];
+      Points3<Scalar> rest(3, Index(loop.size()));
+      for (std::size_t i = 0; i < loop.size(); ++i)
+        rest.col(Index(i)) = mesh.rest.col(loop[i]);
+      const VecX<Scalar> zt = resample_closed(rest, n).row(2).transpose();
+      VecX<Scalar> d(n);
+      for (Index i = 0; i < n; ++i)
+        d[i] = zt[i] - P(2, model_index(std::size_t(k), i, n));
+      sum += (d.array() - d.mean()).square().sum();
+    }
+    return sum;
+  }
+
+  // The stretch S of the least-squares affine map M = R S (polar decomposition) from the
+  // template's openings to the model's. Each opening's start point (shifts_) is searched:
+  // the shift whose map fits best and does not mirror, opening by opening, three rounds.
   Eigen::Matrix<Scalar, 2, 2> fit_stretch(const GarmentTemplate<Scalar>& nominal,
                                           const Garment<Scalar>& model) {
     const GarmentMesh<Scalar> mesh = make_garment_mesh(nominal, settings_.mesh);
-    Eigen::Matrix<Scalar, 2, 2> M = Eigen::Matrix<Scalar, 2, 2>::Identity();
-    Vec2<Scalar> t = Vec2<Scalar>::Zero();
-    std::vector<Vec2<Scalar>> a, b;
-    for (int round = 0; round < 3; ++round) {
-      if (round > 0) search_shifts(mesh, model, [&](const Vec2<Scalar>& p) { return M * p + t; });
-      correspondences(mesh, model, a, b);
-      Eigen::Matrix<Scalar, Eigen::Dynamic, 3> X(Index(a.size()), 3);
-      Eigen::Matrix<Scalar, Eigen::Dynamic, 2> Y(Index(a.size()), 2);
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        X.row(Index(i)) << a[i].x(), a[i].y(), Scalar(1);
-        Y.row(Index(i)) = b[i].transpose();
-      }
-      const Eigen::Matrix<Scalar, 3, 2> sol = X.colPivHouseholderQr().solve(Y);
-      M = sol.template topRows<2>().transpose();
-      t = sol.row(2).transpose();
-      if (round == 0 && M.determinant() < Scalar(0)) {  // a mirrored start: try the first
-        M = Eigen::Matrix<Scalar, 2, 2>::Identity();    // search from the rigid centroid fit
-        Vec2<Scalar> ca = Vec2<Scalar>::Zero(), cb = Vec2<Scalar>::Zero();
-        for (std::size_t i = 0; i < a.size(); ++i) {
-          ca += a[i];
-          cb += b[i];
+    Eigen::Matrix<Scalar, 2, 2> M;
+    Vec2<Scalar> t;
+    for (int round = 0; round < 3; ++round)
+      for (Index k = 0; k < model.opening_count(); ++k) {
+        const Index n = model.opening(k).component.size();
+        Scalar best = std::numeric_limits<Scalar>::infinity();
+        int best_shift = shifts_[std::size_t(k)];
+        for (Index s = 0; s < 2 * n; ++s) {  // both directions
+          shifts_[std::size_t(k)] = int(s);
+          const Scalar r = fit_affine(mesh, model, M, t);
+          if (M.determinant() > Scalar(0) && r < best) {
+            best = r;
+            best_shift = int(s);
+          }
         }
-        t = (cb - ca) / Scalar(a.size());
+        shifts_[std::size_t(k)] = best_shift;
       }
-    }
+    fit_affine(mesh, model, M, t);
     if (!M.allFinite() || !(M.determinant() > Scalar(0)))
       throw std::invalid_argument(
           "abcm::sim::ClothPrior: the template does not fit the model "
@@ -338,28 +433,6 @@ class ClothPrior {
     Eigen::JacobiSVD<Eigen::Matrix<Scalar, 2, 2>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix<Scalar, 2, 2> V = svd.matrixV();
     return V * svd.singularValues().asDiagonal() * V.transpose();
-  }
-
-  // For every opening the start shift putting the model's points nearest the mapped
-  // template loop.
-  template <class Map>
-  void search_shifts(const GarmentMesh<Scalar>& mesh, const Garment<Scalar>& model, Map&& map) {
-    for (Index k = 0; k < model.opening_count(); ++k) {
-      const auto P = model.opening_points(k);
-      const Index n = P.cols();
-      const Points2<Scalar> T = template_loop(mesh, std::size_t(k), n);
-      Scalar best = std::numeric_limits<Scalar>::infinity();
-      for (Index s = 0; s < n; ++s) {
-        Scalar sum = Scalar(0);
-        for (Index i = 0; i < n; ++i)
-          sum +=
-              (map(Vec2<Scalar>(T.col(i))) - P.col((i + s) % n).template head<2>()).squaredNorm();
-        if (sum < best) {
-          best = sum;
-          shifts_[std::size_t(k)] = int(s);
-        }
-      }
-    }
   }
 
   // The rigid pose of `mesh` (uv) on the model's openings (Kabsch on the plane), its mean
@@ -393,7 +466,9 @@ class ClothPrior {
   GarmentMesh<Scalar> mesh_;
   std::vector<Cloth<Scalar>> cloth_;  // one; a vector: Cloth has no default constructor
   std::vector<std::vector<Scalar>> fractions_;
-  std::vector<int> shifts_;  // model point (i + shift) % n <-> template point i
+  std::vector<int> shifts_;  // start and direction of each opening: model_index()
+  Vec2<Scalar> template_centre_ = Vec2<Scalar>::Zero(), model_centre_ = Vec2<Scalar>::Zero();
+  bool use_centre_ = false;
   Vec3<Scalar> hand_ = Vec3<Scalar>::Zero();
   Eigen::Matrix<Scalar, 3, 3> grasp_rotation_ = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Scalar fit_error_ = std::numeric_limits<Scalar>::infinity();
