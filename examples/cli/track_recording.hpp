@@ -77,6 +77,7 @@ struct ModelFile {
   bool table_frame = false;          ///< true: table frame (needs a camera pose); false: camera
   int truth_frame = -1;  ///< a recording's ground truth: the frame it describes (else -1)
   std::optional<perception::PinholeIntrinsics<double>> intrinsics;  ///< given in the file
+  std::string size;  ///< the template size when the file names it ("child", "adult"), else empty
 };
 
 /// @brief Reads a model file: the model.json format (docs/file-formats.md), the output of
@@ -86,6 +87,7 @@ inline ModelFile read_model_file(const std::string& path) {
   const io::Json j = io::read_json(path);
   ModelFile m;
   GarmentGeometry<double>& g = m.geometry;
+  if (j.contains("size") && j.at("size").is_string()) m.size = j.at("size").as_string();
   if (j.contains("format") && j.at("format").as_string() == "abcm-sim-ground-truth") {
     const auto truth = sim::read_ground_truth<double>(path);
     g = geometry_from_truth(truth.frames.front());
@@ -247,7 +249,12 @@ inline RecordingResult run_recording(const RecordingOptions& opt,
   if (opt.tune) opt.tune(settings);
   res.table = settings.edges.table;
   perception::Tracker<double> tracker(settings);
-  PriorLoop prior(fit_cloth_prior(opt.cloth_prior, garment, {"child", "adult"}), opt.seen_grasp);
+  // the model file's template size, else the one that fits better
+  const std::vector<std::string> sizes = model.size.empty()
+                                             ? std::vector<std::string>{"child", "adult"}
+                                             : std::vector<std::string>{model.size};
+  PriorLoop prior(fit_cloth_prior(opt.cloth_prior, garment, sizes), opt.seen_grasp,
+                  grasp_from_above());  // a hand takes the cloth from above, as in abcm track
 
   // the ground truth, its openings matched by name
   std::optional<sim::RecordingTruth<double>> truth;

@@ -161,3 +161,37 @@ TEST_CASE("simulated tracking: lift with the grasp unknown, the hand seen in the
   CHECK(a[1] < 7.0);
   CHECK(a[2] < 7.0);
 }
+
+TEST_CASE("simulated tracking: the lifted cap keeps its topology with the cloth prior",
+          "[perception][simulated][writhe]") {
+  // the cap's straight rim: the prior fits with the skeleton's centre; its pull never
+  // changes a rim's writhe by more than max_writhe_change (Fig. 6b with the prior)
+  for (const std::string config : {"constrained", "unconstrained"}) {
+    abcm::cli::TrackOptions opt;
+    opt.category = "cap";
+    opt.scenario = "cap";
+    opt.seed = 1;
+    opt.config = config;
+    const auto garment_check = [&] {
+      abcm::sim::Scenario<double> sc(opt.category, opt.scenario, opt.seed,
+                                     abcm::cli::scenario_options(opt));
+      const auto g = abcm::cli::garment_from_truth(sc.render().truth,
+                                                   abcm::cli::garment_parameters(config), 32);
+      return abcm::cli::make_cloth_prior(opt, g).has_value();
+    };
+    REQUIRE(garment_check());
+    std::vector<abcm::cli::FrameMetrics> metrics;
+    const auto s = abcm::cli::run_tracking(opt, metrics);
+    double max_wr = 0;
+    for (const auto& fm : metrics)
+      max_wr = std::max(max_wr, std::abs(fm.openings[0].writhe));
+    INFO(config << ": |Wr| up to " << max_wr << ", entangled " << s.entangled_fraction << ", mean "
+                << s.error_mean << " mm");
+    if (config == "constrained") {
+      CHECK(max_wr < 0.35);
+      CHECK(s.entangled_fraction == 0.0);
+    } else {
+      CHECK(s.entangled_fraction > 0.2);  // without constraints it entangles (Fig. 6b)
+    }
+  }
+}

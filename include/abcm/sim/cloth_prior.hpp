@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "../core/geometry/rigid_motion.hpp"
+#include "../core/geometry/writhe.hpp"
 #include "../core/models/garment.hpp"
 #include "cloth.hpp"
 #include "garment_mesh.hpp"
@@ -50,6 +51,9 @@ struct ClothPriorSettings {
   /// Grasped cloth vertices: front-panel vertices within this distance of the hand, on the
   /// table plane, when the grasp begins (m).
   Scalar grasp_radius = Scalar(0.015);
+  /// A pull that changes an opening's writhe by more than this is halved (up to three times,
+  /// then not made): the cloth must not pull a rim through itself.
+  Scalar max_writhe_change = Scalar(0.25);
   /// The fit of the template to the model's openings is refused above this mean distance (m).
   Scalar max_fit_error = Scalar(0.02);
   MeshOptions<Scalar> mesh;     ///< mesh of the fitted template
@@ -155,24 +159,33 @@ class ClothPrior {
 
   /// @brief Predict: while the cloth is held (advance() with `grasped`), every free point of
   /// every opening moves toward the cloth's rim, by `held_pull` in an opening with a held
-  /// point, `free_pull` in the others. Held points keep their place (their grasp places
+  /// point, `free_pull` in the others (less when that would change the opening's writhe by
+  /// more than `max_writhe_change`). Held points keep their place (their grasp places
   /// them). While nothing holds the cloth, the model is left alone: a garment moved by
   /// something the tracker is not told of (a hand not seen) is not held back by a cloth
   /// lying still.
   void pull(Garment<Scalar>& model) const {
     check_model(model);
     if (!holding_) return;  // nothing holds the cloth: it knows no more than the tracker
+    auto& X = model.store().positions();
     for (Index k = 0; k < model.opening_count(); ++k) {
       const auto& bc = model.opening(k).component;
       const Scalar a = opening_held(model, k) ? settings_.held_pull : settings_.free_pull;
       if (!(a > Scalar(0))) continue;
-      auto& X = model.store().positions();
       const Index n = bc.size();
-      for (Index i = 0; i < n; ++i) {
-        if (model.is_held(bc.first + i)) continue;
-        const Vec3<Scalar> target =
-            rim_at(std::size_t(k), Scalar(template_index(std::size_t(k), i, n)) / Scalar(n));
-        X.col(bc.first + i) += a * (target - Vec3<Scalar>(X.col(bc.first + i)));
+      backup_ = X.middleCols(bc.first, n);
+      const Scalar wr = writhe(backup_);
+      // the full step, else half of it, a quarter, an eighth: the first that keeps the writhe
+      // (a rim pulled through itself would stay entangled: the solve cannot undo that)
+      for (Scalar f = Scalar(1); f > Scalar(0.1); f *= Scalar(0.5)) {
+        for (Index i = 0; i < n; ++i) {
+          if (model.is_held(bc.first + i)) continue;
+          const Vec3<Scalar> target =
+              rim_at(std::size_t(k), Scalar(template_index(std::size_t(k), i, n)) / Scalar(n));
+          X.col(bc.first + i) = backup_.col(i) + f * a * (target - backup_.col(i));
+        }
+        if (std::abs(writhe(X.middleCols(bc.first, n)) - wr) <= settings_.max_writhe_change) break;
+        X.middleCols(bc.first, n) = backup_;  // none kept it: no pull this frame
       }
     }
   }
@@ -248,10 +261,11 @@ class ClothPrior {
         !unit(s.free_correction))
       throw std::invalid_argument("abcm::sim::ClothPriorSettings: pulls and corrections in [0, 1]");
     if (!(s.frame_rate > Scalar(0)) || s.steps_per_frame < 1 || s.steps_per_frame > 100 ||
-        !(s.grasp_radius > Scalar(0)) || !(s.max_fit_error > Scalar(0)))
+        !(s.grasp_radius > Scalar(0)) || !(s.max_fit_error > Scalar(0)) ||
+        !(s.max_writhe_change > Scalar(0)))
       throw std::invalid_argument(
           "abcm::sim::ClothPriorSettings: need frame_rate > 0, 1 <= steps_per_frame <= 100, "
-          "grasp_radius > 0, max_fit_error > 0");
+          "grasp_radius > 0, max_fit_error > 0, max_writhe_change > 0");
   }
 
   void check_model(const Garment<Scalar>& model) const {
@@ -466,7 +480,8 @@ class ClothPrior {
   GarmentMesh<Scalar> mesh_;
   std::vector<Cloth<Scalar>> cloth_;  // one; a vector: Cloth has no default constructor
   std::vector<std::vector<Scalar>> fractions_;
-  std::vector<int> shifts_;  // start and direction of each opening: model_index()
+  std::vector<int> shifts_;         // start and direction of each opening: model_index()
+  mutable Points3<Scalar> backup_;  // pull(): an opening before its pull
   Vec2<Scalar> template_centre_ = Vec2<Scalar>::Zero(), model_centre_ = Vec2<Scalar>::Zero();
   bool use_centre_ = false;
   Vec3<Scalar> hand_ = Vec3<Scalar>::Zero();
