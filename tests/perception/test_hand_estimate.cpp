@@ -52,8 +52,8 @@ TEST_CASE("hand estimate: the grasp point of the simulated hand, from its mask",
           "[perception][hand]") {
   const HandRun r = run_lift(60);
   INFO("found " << r.found << " of " << r.frames << " held frames; largest error "
-                << 1000 * r.max_xy << " mm across, " << 1000 * r.max_z << " mm in height; residual up to " << r.max_residual
-                << " of the radius");
+                << 1000 * r.max_xy << " mm across, " << 1000 * r.max_z
+                << " mm in height; residual up to " << r.max_residual << " of the radius");
   REQUIRE(r.frames > 40);
   CHECK(r.found == r.frames);
   CHECK(r.max_xy < 0.012);
