@@ -82,7 +82,7 @@ struct TrackOptions {
   std::string cloth_prior = "auto";
   /// With `grasp` "unknown" and the prior on: the hand is seen in camera 0's foreign-object
   /// mask (perception::HandEstimator) and holds the cloth prior and the model where it
-  /// touches the cloth (SeenGrasp). `--seen-grasp on|off`.
+  /// touches the cloth (SeenGrasp); `--no-seen-grasp` turns it off.
   bool seen_grasp = true;
   sim::ClothPriorSettings<double> cloth_prior_settings;  ///< its parameters
   /// Tell the tracker which pixels belong to other objects (the simulated hand and the
